@@ -1,0 +1,12 @@
+# Every bench/<name>_bench.cpp is one Google Benchmark executable.
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark graspx_cli)
+  target_compile_options(${name} PRIVATE ${GRASPX_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRASPX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+endforeach()

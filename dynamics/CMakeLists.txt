@@ -1,0 +1,4 @@
+graspx_add_library(dynamics
+  DEPS graspx::planner
+  PRIVATE_DEPS ${BULLET_LIBRARIES}
+  SYSTEM_INCLUDES ${BULLET_INCLUDE_DIRS})

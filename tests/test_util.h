@@ -1,0 +1,81 @@
+#pragma once
+// Shared helpers for the test suite: run the graspx executable, make scratch
+// files, find the shared YCB data.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace graspx::test {
+
+struct RunResult {
+  int exit_code = -1;  ///< exit status; 128 + signal if killed by a signal
+  std::string out;     ///< stdout
+  std::string err;     ///< stderr
+};
+
+/// A fresh directory under the system temp dir, removed by the destructor.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string templ = (std::filesystem::temp_directory_path() / "graspx_test_XXXXXX").string();
+    path_ = mkdtemp(templ.data());
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// Runs `graspx <args>` through the shell (args are passed verbatim, so quote
+/// them as a shell would), capturing stdout and stderr.
+inline RunResult RunGraspx(const std::string& args) {
+  ScratchDir dir;
+  const auto out = dir / "out.txt";
+  const auto err = dir / "err.txt";
+  const std::string cmd = std::string("'") + GRASPX_EXE + "' " + args + " >'" + out.string() +
+                          "' 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  if (WIFEXITED(status)) {
+    r.exit_code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    r.exit_code = 128 + WTERMSIG(status);
+  }
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
+  return r;
+}
+
+/// ../shared/data (or $GRASPX_SHARED_DATA_DIR): the YCB meshes.
+inline std::filesystem::path SharedDataDir() {
+  if (const char* env = std::getenv("GRASPX_SHARED_DATA_DIR")) return env;
+  return GRASPX_SHARED_DATA_DIR;
+}
+
+}  // namespace graspx::test
