@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// FCL collision geometry of an Object. FCL is only forward-declared here;
+/// include <fcl/...> in the .cpp files that call fcl::collide/distance.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace fcl {
+template <typename S>
+class CollisionGeometry;
+}
+
+namespace graspx::objects {
+
+class Object;
+
+/// One FCL geometry placed in the object frame O at X_OP.
+struct CollisionPart {
+  std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+  Eigen::Isometry3d X_OP = Eigen::Isometry3d::Identity();
+};
+
+/// Builds fresh collision parts: exact fcl::Box, Cylinder, Sphere, Capsule for
+/// primitives; a truncated cone becomes an fcl::Convex of its 48-segment
+/// triangulation (FCL's Cone is not truncated); a mesh object becomes one
+/// fcl::BVHModel<fcl::OBBRSSd> with X_OP = identity. Prefer
+/// Object::collision_parts(), which builds them once and caches them.
+std::vector<CollisionPart> MakeCollisionParts(const Object& object);
+
+}  // namespace graspx::objects
