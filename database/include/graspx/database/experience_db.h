@@ -126,6 +126,9 @@ class ExperienceDb {
   /// @throws std::invalid_argument when `other` is missing or not a graspx
   ///   database of this schema version, or when it is this database's file.
   int MergeFrom(const std::filesystem::path& other);
+  /// MergeFrom for several inputs in one transaction: every input is
+  /// validated before anything is written; returns new rows per input.
+  std::vector<int> MergeFrom(const std::vector<std::filesystem::path>& others);
 
   /// `PRAGMA integrity_check` result ("ok" when healthy).
   std::string IntegrityCheck() const;
