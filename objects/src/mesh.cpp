@@ -1,0 +1,314 @@
+// Mesh loading/saving with assimp (the only translation unit including it).
+#include "graspx/objects/mesh.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <system_error>
+#include <unordered_map>
+
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+namespace graspx::objects {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3i;
+
+struct PositionKey {
+  std::array<std::uint64_t, 3> bits;
+  bool operator==(const PositionKey& o) const { return bits == o.bits; }
+};
+struct PositionHash {
+  std::size_t operator()(const PositionKey& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::uint64_t b : k.bits) h = (h ^ b) * 1099511628211ull + (b >> 29);
+    return static_cast<std::size_t>(h);
+  }
+};
+PositionKey KeyOf(const Vector3d& v) {
+  PositionKey k;
+  for (int i = 0; i < 3; ++i) {
+    const double x = v[i] + 0.0;  // maps -0 to +0 so that equal values share a key
+    std::memcpy(&k.bits[i], &x, sizeof(double));
+  }
+  return k;
+}
+
+void CollectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+                 double scale, TriangleMesh* out, MeshLoadReport* rep) {
+  const aiMatrix4x4 X = parent * node->mTransformation;
+  for (unsigned mi = 0; mi < node->mNumMeshes; ++mi) {
+    const aiMesh* mesh = scene->mMeshes[node->mMeshes[mi]];
+    ++rep->num_meshes;
+    const int base = static_cast<int>(out->vertices.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D p = X * mesh->mVertices[v];
+      out->vertices.emplace_back(scale * p.x, scale * p.y, scale * p.z);
+    }
+    rep->input_vertices += mesh->mNumVertices;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices < 3) {
+        ++rep->dropped_non_triangles;
+        continue;
+      }
+      // aiProcess_Triangulate leaves only triangles; fan any remaining polygon.
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        const unsigned a = face.mIndices[0], b = face.mIndices[k], c = face.mIndices[k + 1];
+        if (a >= mesh->mNumVertices || b >= mesh->mNumVertices || c >= mesh->mNumVertices) {
+          throw std::out_of_range("face index out of range");
+        }
+        out->triangles.emplace_back(base + static_cast<int>(a), base + static_cast<int>(b),
+                                    base + static_cast<int>(c));
+        ++rep->input_triangles;
+      }
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) {
+    CollectNode(scene, node->mChildren[c], X, scale, out, rep);
+  }
+}
+
+std::uint64_t EdgeKey(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+}  // namespace
+
+TriangleMesh WeldExactDuplicates(const TriangleMesh& mesh) {
+  TriangleMesh out;
+  std::unordered_map<PositionKey, int, PositionHash> index;
+  index.reserve(mesh.vertices.size());
+  std::vector<int> remap(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    auto [it, inserted] =
+        index.try_emplace(KeyOf(mesh.vertices[i]), static_cast<int>(out.vertices.size()));
+    if (inserted) out.vertices.push_back(mesh.vertices[i]);
+    remap[i] = it->second;
+  }
+  out.triangles.reserve(mesh.triangles.size());
+  for (const Vector3i& t : mesh.triangles) {
+    out.triangles.emplace_back(remap.at(t[0]), remap.at(t[1]), remap.at(t[2]));
+  }
+  return out;
+}
+
+bool IsWatertight(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) return false;
+  for (const Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] < 0 || t[k] >= static_cast<int>(mesh.vertices.size())) return false;
+    }
+  }
+  const TriangleMesh w = WeldExactDuplicates(mesh);
+  std::unordered_map<std::uint64_t, int> directed;
+  directed.reserve(3 * w.triangles.size());
+  for (const Vector3i& t : w.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (++directed[EdgeKey(t[k], t[(k + 1) % 3])] > 1) return false;  // orientation/manifold
+    }
+  }
+  for (const auto& [key, count] : directed) {
+    const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
+    if (directed.find(EdgeKey(b, a)) == directed.end()) return false;  // boundary edge
+  }
+  return true;
+}
+
+void ValidateMesh(const TriangleMesh& mesh, const std::string& what) {
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!mesh.vertices[i].allFinite()) {
+      throw std::invalid_argument(what + ": vertex " + std::to_string(i) +
+                                  " is not finite (NaN or Inf)");
+    }
+  }
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (mesh.triangles[i][k] < 0 || mesh.triangles[i][k] >= n) {
+        throw std::invalid_argument(what + ": triangle " + std::to_string(i) +
+                                    " has a vertex index out of range");
+      }
+    }
+  }
+}
+
+TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
+                      MeshLoadReport* report) {
+  const std::string file = path.string();
+  if (!(std::isfinite(scale_to_m) && scale_to_m > 0)) {
+    throw std::invalid_argument("mesh '" + file + "': scale must be finite and > 0");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw std::invalid_argument("mesh file '" + file + "' does not exist");
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument("mesh file '" + file + "' is not a regular file");
+  }
+  if (std::filesystem::file_size(path, ec) == 0) {
+    throw std::invalid_argument("mesh file '" + file + "' is empty");
+  }
+  Assimp::DefaultLogger::kill();  // silence assimp (NullLogger)
+  Assimp::Importer importer;
+  // No aiProcess_JoinIdenticalVertices (see mesh.h: we weld exact positions).
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(file, aiProcess_Triangulate);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("mesh file '" + file + "' could not be read: " + e.what());
+  }
+  if (scene == nullptr) {
+    throw std::invalid_argument("mesh file '" + file +
+                                "' could not be read: " + importer.GetErrorString());
+  }
+  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr) {
+    throw std::invalid_argument("mesh file '" + file + "' is incomplete (no mesh data)");
+  }
+  MeshLoadReport rep;
+  TriangleMesh raw;
+  try {
+    CollectNode(scene, scene->mRootNode, aiMatrix4x4(), scale_to_m, &raw, &rep);
+  } catch (const std::out_of_range& e) {
+    throw std::invalid_argument("mesh file '" + file + "' is corrupt: " + e.what());
+  }
+  ValidateMesh(raw, "mesh file '" + file + "'");
+  TriangleMesh welded = WeldExactDuplicates(raw);
+  TriangleMesh out;
+  out.vertices = std::move(welded.vertices);
+  out.triangles.reserve(welded.triangles.size());
+  for (const Vector3i& t : welded.triangles) {
+    const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    if (repeated || (out.vertices[t[1]] - out.vertices[t[0]])
+                            .cross(out.vertices[t[2]] - out.vertices[t[0]])
+                            .squaredNorm() == 0.0) {
+      ++rep.dropped_degenerate;
+      continue;
+    }
+    out.triangles.push_back(t);
+  }
+  if (out.triangles.empty()) {
+    throw std::invalid_argument("mesh file '" + file + "' has no (non-degenerate) triangles");
+  }
+  // Drop unreferenced vertices (e.g. points only used by degenerate faces).
+  std::vector<int> remap(out.vertices.size(), -1);
+  TriangleMesh compact;
+  for (Vector3i& t : out.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      int& r = remap[t[k]];
+      if (r < 0) {
+        r = static_cast<int>(compact.vertices.size());
+        compact.vertices.push_back(out.vertices[t[k]]);
+      }
+      t[k] = r;
+    }
+  }
+  compact.triangles = std::move(out.triangles);
+  rep.watertight = IsWatertight(compact);
+  if (!rep.watertight) rep.warnings.push_back("mesh '" + file + "' is not watertight");
+  if (rep.dropped_degenerate > 0) {
+    rep.warnings.push_back("dropped " + std::to_string(rep.dropped_degenerate) +
+                           " degenerate triangle(s) of '" + file + "'");
+  }
+  if (report != nullptr) *report = std::move(rep);
+  return compact;
+}
+
+void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
+  ValidateMesh(mesh, "SaveMesh('" + path.string() + "')");
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string format;
+  if (ext == ".obj") {
+    format = "obj";
+  } else if (ext == ".ply") {
+    format = "ply";
+  } else if (ext == ".stl") {
+    format = "stl";
+  } else if (ext == ".glb") {
+    format = "glb2";
+  } else if (ext == ".gltf") {
+    format = "gltf2";
+  } else {
+    throw std::invalid_argument("SaveMesh: unsupported extension '" + ext + "' of '" +
+                                path.string() + "' (use .obj, .ply, .stl, .glb or .gltf)");
+  }
+  aiScene scene;
+  scene.mRootNode = new aiNode();
+  scene.mMaterials = new aiMaterial*[1];
+  scene.mMaterials[0] = new aiMaterial();
+  scene.mNumMaterials = 1;
+  scene.mMeshes = new aiMesh*[1];
+  scene.mNumMeshes = 1;
+  aiMesh* m = new aiMesh();
+  scene.mMeshes[0] = m;
+  m->mMaterialIndex = 0;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mNumVertices = static_cast<unsigned>(mesh.vertices.size());
+  m->mVertices = new aiVector3D[m->mNumVertices];
+  for (unsigned i = 0; i < m->mNumVertices; ++i) {
+    const Vector3d& v = mesh.vertices[i];
+    m->mVertices[i] = aiVector3D(static_cast<ai_real>(v.x()), static_cast<ai_real>(v.y()),
+                                 static_cast<ai_real>(v.z()));
+  }
+  m->mNumFaces = static_cast<unsigned>(mesh.triangles.size());
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    aiFace& face = m->mFaces[f];
+    face.mNumIndices = 3;
+    face.mIndices = new unsigned[3];
+    for (int k = 0; k < 3; ++k) face.mIndices[k] = static_cast<unsigned>(mesh.triangles[f][k]);
+  }
+  scene.mRootNode->mMeshes = new unsigned[1];
+  scene.mRootNode->mMeshes[0] = 0;
+  scene.mRootNode->mNumMeshes = 1;
+  Assimp::DefaultLogger::kill();
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, format, path.string()) != AI_SUCCESS) {
+    throw std::invalid_argument("SaveMesh: could not write '" + path.string() +
+                                "': " + exporter.GetErrorString());
+  }
+}
+
+TriangleMesh Transformed(const TriangleMesh& mesh_A, const Eigen::Isometry3d& X_BA) {
+  TriangleMesh out = mesh_A;
+  for (Vector3d& v : out.vertices) v = X_BA * v;
+  return out;
+}
+
+void Append(const TriangleMesh& src, TriangleMesh* dst) {
+  const int base = static_cast<int>(dst->vertices.size());
+  dst->vertices.insert(dst->vertices.end(), src.vertices.begin(), src.vertices.end());
+  for (const Vector3i& t : src.triangles) dst->triangles.push_back(t + Vector3i::Constant(base));
+}
+
+void BoundingBox(const TriangleMesh& mesh, Vector3d* min, Vector3d* max) {
+  if (mesh.vertices.empty()) throw std::invalid_argument("BoundingBox: empty mesh");
+  *min = *max = mesh.vertices.front();
+  for (const Vector3d& v : mesh.vertices) {
+    *min = min->cwiseMin(v);
+    *max = max->cwiseMax(v);
+  }
+}
+
+double SurfaceArea(const TriangleMesh& mesh) {
+  double area = 0.0;
+  for (const Vector3i& t : mesh.triangles) {
+    area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                      .norm();
+  }
+  return area;
+}
+
+}  // namespace graspx::objects
