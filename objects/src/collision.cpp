@@ -46,8 +46,8 @@ std::shared_ptr<fcl::CollisionGeometry<double>> MakeConvex(const TriangleMesh& m
   auto faces = std::make_shared<std::vector<int>>();
   faces->reserve(4 * mesh.triangles.size());
   for (const auto& t : mesh.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  auto convex = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.triangles.size()),
-                                               faces);
+  auto convex =
+      std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.triangles.size()), faces);
   convex->computeLocalAABB();
   return convex;
 }

@@ -49,8 +49,7 @@ Eigen::Vector3d Vec3(const Ctx& ctx, const json& j, const std::string& field) {
 }
 
 /// Merged view of a model: top-level fields overridden by the model's own.
-json MergedModel(const Ctx& ctx, const json& doc, const std::string& model,
-                 std::string* prefix) {
+json MergedModel(const Ctx& ctx, const json& doc, const std::string& model, std::string* prefix) {
   json merged = doc;
   merged.erase("models");
   if (doc.contains("models")) {
@@ -59,8 +58,8 @@ json MergedModel(const Ctx& ctx, const json& doc, const std::string& model,
     if (!models.contains(model)) {
       std::string names;
       for (const auto& [k, v] : models.items()) names += (names.empty() ? "" : ", ") + k;
-      throw std::invalid_argument("object description '" + ctx.file + "': unknown model '" +
-                                  model + "' (available: " + names + ")");
+      throw std::invalid_argument("object description '" + ctx.file + "': unknown model '" + model +
+                                  "' (available: " + names + ")");
     }
     const json& m = models[model];
     if (!m.is_object()) ctx.Fail("models." + model, "expected an object");
@@ -71,8 +70,8 @@ json MergedModel(const Ctx& ctx, const json& doc, const std::string& model,
     const std::string own =
         doc.contains("model") ? String(ctx, doc["model"], "model") : std::string("file");
     if (model != "full" && model != own) {
-      throw std::invalid_argument("object description '" + ctx.file + "': unknown model '" +
-                                  model + "' (available: " + own + ")");
+      throw std::invalid_argument("object description '" + ctx.file + "': unknown model '" + model +
+                                  "' (available: " + own + ")");
     }
     merged["model"] = own;
   }
@@ -98,8 +97,8 @@ Primitive ParsePrimitive(const Ctx& ctx, const json& j, const std::string& field
   if (j.contains("size")) {
     p.size = scale * Vec3(ctx, j["size"], field + ".size");
     for (int i = 0; i < 3; ++i) {
-      const bool may_be_zero = kind == PrimitiveKind::kCone ||
-                               (kind == PrimitiveKind::kCapsule && i == 2);
+      const bool may_be_zero =
+          kind == PrimitiveKind::kCone || (kind == PrimitiveKind::kCapsule && i == 2);
       if (may_be_zero ? p.size[i] < 0 : !(p.size[i] > 0)) {
         ctx.Fail(field + ".size[" + std::to_string(i) + "]",
                  "must be " + std::string(may_be_zero ? ">= 0" : "> 0") + " (got " +
@@ -309,11 +308,12 @@ Object LoadObject(const std::string& name_or_path, const std::string& model, dou
   if (!fs::exists(path, ec)) {
     std::string names;
     for (const auto& n : BuiltinObjectNames()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown object '" + name_or_path +
-                                "': not a built-in object (" + names + ") and no such file");
+    throw std::invalid_argument("unknown object '" + name_or_path + "': not a built-in object (" +
+                                names + ") and no such file");
   }
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".json") return LoadObjectDescription(path, model, scale_to_m);
   return LoadMeshObject(path, scale_to_m, model);
 }

@@ -32,7 +32,8 @@ MassProperties Combine(const std::vector<MassProperties>& parts) {
   if (out.mass > 0) out.p_OScm /= out.mass;
   for (const MassProperties& p : parts) {
     const Vector3d d = p.p_OScm - out.p_OScm;
-    out.I_SScm_O += p.I_SScm_O + p.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+    out.I_SScm_O +=
+        p.I_SScm_O + p.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
   }
   return out;
 }
@@ -58,7 +59,7 @@ MassProperties MeshMassProperties(const TriangleMesh& mesh, double density) {
   for (const Vector3d& v : mesh.vertices) r += v;
   r /= static_cast<double>(mesh.vertices.size());
   double vol = 0.0;
-  Vector3d first = Vector3d::Zero();  // ∫ x dV (about r)
+  Vector3d first = Vector3d::Zero();   // ∫ x dV (about r)
   Matrix3d second = Matrix3d::Zero();  // ∫ x x^T dV (about r)
   for (const auto& t : mesh.triangles) {
     const Vector3d a = mesh.vertices[t[0]] - r, b = mesh.vertices[t[1]] - r,
@@ -67,14 +68,14 @@ MassProperties MeshMassProperties(const TriangleMesh& mesh, double density) {
     const Vector3d s = a + b + c;
     vol += v;
     first += v * s / 4.0;
-    second += v / 20.0 *
-              (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+    second +=
+        v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
   }
   if (!(vol > 0)) {
     throw std::invalid_argument("MeshMassProperties: enclosed volume is not positive (" +
                                 std::to_string(vol) + " m^3): open or inverted mesh");
   }
-  const Vector3d c = first / vol;                        // COM about r
+  const Vector3d c = first / vol;                         // COM about r
   const Matrix3d cov = second - vol * c * c.transpose();  // ∫ y y^T dV about the COM
   MassProperties mp;
   mp.volume = vol;

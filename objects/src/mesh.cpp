@@ -1,20 +1,25 @@
 // Mesh loading/saving with assimp (the only translation unit including it).
 #include "graspx/objects/mesh.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <unordered_map>
 
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 namespace graspx::objects {
 namespace {
@@ -42,8 +47,8 @@ PositionKey KeyOf(const Vector3d& v) {
   return k;
 }
 
-void CollectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
-                 double scale, TriangleMesh* out, MeshLoadReport* rep) {
+void CollectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, double scale,
+                 TriangleMesh* out, MeshLoadReport* rep) {
   const aiMatrix4x4 X = parent * node->mTransformation;
   for (unsigned mi = 0; mi < node->mNumMeshes; ++mi) {
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[mi]];
@@ -77,6 +82,58 @@ void CollectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& pa
   }
 }
 
+/// Recovers the OBJ file's own vertex indices for a single-mesh, per-corner
+/// assimp import (assimp's OBJ importer creates one vertex per face corner).
+/// Reads the `v` and `f` records; returns false (and leaves `*out` alone)
+/// unless every assimp corner matches the file's corner sequence exactly
+/// (same count, same float position), so the caller can fall back to a
+/// position weld.
+bool ObjIndices(const std::filesystem::path& path, const aiMesh* mesh,
+                std::vector<int>* corner_to_record) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::vector<std::array<float, 3>> v;
+  std::vector<int> corners;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.size() < 2) continue;
+    if (line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
+      std::array<float, 3> p{};
+      if (std::sscanf(line.c_str() + 2, "%f %f %f", &p[0], &p[1], &p[2]) != 3) return false;
+      v.push_back(p);
+    } else if (line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
+      std::istringstream ss(line.substr(2));
+      std::string tok;
+      std::vector<int> face;
+      while (ss >> tok) {
+        const long idx = std::strtol(tok.c_str(), nullptr, 10);
+        if (idx == 0) return false;
+        face.push_back(idx > 0 ? static_cast<int>(idx - 1) : static_cast<int>(v.size() + idx));
+      }
+      if (face.size() != 3) return false;  // polygons: assimp re-orders, fall back
+      corners.insert(corners.end(), face.begin(), face.end());
+    }
+  }
+  if (corners.size() != mesh->mNumVertices || corners.size() != 3u * mesh->mNumFaces) {
+    return false;
+  }
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const int r = corners[i];
+    if (r < 0 || r >= static_cast<int>(v.size())) return false;
+    const aiVector3D& a = mesh->mVertices[i];
+    if (a.x != v[r][0] || a.y != v[r][1] || a.z != v[r][2]) return false;
+  }
+  for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+    const aiFace& face = mesh->mFaces[f];
+    if (face.mNumIndices != 3) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (face.mIndices[k] != 3 * f + k) return false;
+    }
+  }
+  *corner_to_record = std::move(corners);
+  return true;
+}
+
 std::uint64_t EdgeKey(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
@@ -102,14 +159,9 @@ TriangleMesh WeldExactDuplicates(const TriangleMesh& mesh) {
   return out;
 }
 
-bool IsWatertight(const TriangleMesh& mesh) {
-  if (mesh.triangles.empty()) return false;
-  for (const Vector3i& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      if (t[k] < 0 || t[k] >= static_cast<int>(mesh.vertices.size())) return false;
-    }
-  }
-  const TriangleMesh w = WeldExactDuplicates(mesh);
+namespace {
+
+bool ClosedByIndex(const TriangleMesh& w) {
   std::unordered_map<std::uint64_t, int> directed;
   directed.reserve(3 * w.triangles.size());
   for (const Vector3i& t : w.triangles) {
@@ -123,6 +175,18 @@ bool IsWatertight(const TriangleMesh& mesh) {
     if (directed.find(EdgeKey(b, a)) == directed.end()) return false;  // boundary edge
   }
   return true;
+}
+
+}  // namespace
+
+bool IsWatertight(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) return false;
+  for (const Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] < 0 || t[k] >= static_cast<int>(mesh.vertices.size())) return false;
+    }
+  }
+  return ClosedByIndex(mesh) || ClosedByIndex(WeldExactDuplicates(mesh));
 }
 
 void ValidateMesh(const TriangleMesh& mesh, const std::string& what) {
@@ -183,17 +247,39 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
     throw std::invalid_argument("mesh file '" + file + "' is corrupt: " + e.what());
   }
   ValidateMesh(raw, "mesh file '" + file + "'");
-  TriangleMesh welded = WeldExactDuplicates(raw);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::vector<int> records;
+  TriangleMesh welded;
+  if (ext == ".obj" && scene->mNumMeshes == 1 && ObjIndices(path, scene->mMeshes[0], &records)) {
+    // Join corners by (exact position, OBJ vertex index): keeps distinct but
+    // coincident `v` records apart, as in the file.
+    std::unordered_map<int, int> first;  // OBJ record -> vertex
+    std::vector<int> remap(raw.vertices.size());
+    for (std::size_t i = 0; i < raw.vertices.size(); ++i) {
+      auto [it, inserted] = first.try_emplace(records[i], static_cast<int>(welded.vertices.size()));
+      if (inserted) welded.vertices.push_back(raw.vertices[i]);
+      remap[i] = it->second;
+    }
+    for (const Vector3i& t : raw.triangles) {
+      welded.triangles.emplace_back(remap[t[0]], remap[t[1]], remap[t[2]]);
+    }
+    rep.index_preserving = true;
+  } else {
+    welded = WeldExactDuplicates(raw);
+  }
   TriangleMesh out;
   out.vertices = std::move(welded.vertices);
   out.triangles.reserve(welded.triangles.size());
   for (const Vector3i& t : welded.triangles) {
-    const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-    if (repeated || (out.vertices[t[1]] - out.vertices[t[0]])
-                            .cross(out.vertices[t[2]] - out.vertices[t[0]])
-                            .squaredNorm() == 0.0) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
       ++rep.dropped_degenerate;
       continue;
+    }
+    if ((out.vertices[t[1]] - out.vertices[t[0]])
+            .cross(out.vertices[t[2]] - out.vertices[t[0]])
+            .squaredNorm() == 0.0) {
+      ++rep.zero_area_triangles;  // kept: dropping it would open a closed surface
     }
     out.triangles.push_back(t);
   }

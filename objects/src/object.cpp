@@ -64,8 +64,7 @@ Object Object::FromPrimitives(const std::vector<Primitive>& primitives_F, const 
   d->source = spec.source;
   Vector3d min_F = Vector3d::Constant(INFINITY), max_F = Vector3d::Constant(-INFINITY);
   for (std::size_t i = 0; i < primitives_F.size(); ++i) {
-    ValidatePrimitive(primitives_F[i],
-                      "object '" + spec.name + "' primitive " + std::to_string(i));
+    ValidatePrimitive(primitives_F[i], "object '" + spec.name + "' primitive " + std::to_string(i));
     Vector3d lo, hi;
     PrimitiveBounds(primitives_F[i], &lo, &hi);
     min_F = min_F.cwiseMin(lo);
@@ -132,8 +131,8 @@ Object Object::FromMesh(const TriangleMesh& mesh_F, const Spec& spec,
     try {
       unit = MeshMassProperties(ConvexHull(d->mesh.vertices), 1.0);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(what + ": open mesh with a degenerate (flat) convex hull: " +
-                                  e.what());
+      throw std::invalid_argument(what +
+                                  ": open mesh with a degenerate (flat) convex hull: " + e.what());
     }
   }
   d->density = spec.mass > 0 ? spec.mass / unit.volume : spec.density;

@@ -13,10 +13,10 @@ namespace graspx::objects {
 
 /// Mass properties of a rigid body S in frame O.
 struct MassProperties {
-  double volume = 0.0;                                     ///< m^3
-  double mass = 0.0;                                       ///< kg
-  Eigen::Vector3d p_OScm = Eigen::Vector3d::Zero();        ///< centre of mass in O (m)
-  Eigen::Matrix3d I_SScm_O = Eigen::Matrix3d::Zero();      ///< inertia about Scm, in O (kg m^2)
+  double volume = 0.0;                                 ///< m^3
+  double mass = 0.0;                                   ///< kg
+  Eigen::Vector3d p_OScm = Eigen::Vector3d::Zero();    ///< centre of mass in O (m)
+  Eigen::Matrix3d I_SScm_O = Eigen::Matrix3d::Zero();  ///< inertia about Scm, in O (kg m^2)
 };
 
 /// Exact mass properties of one primitive of uniform `density` (kg/m^3).

@@ -24,24 +24,32 @@ struct TriangleMesh {
 
 /// What LoadMesh found in a file.
 struct MeshLoadReport {
-  std::size_t input_triangles = 0;     ///< triangles read (all meshes of the scene)
-  std::size_t input_vertices = 0;      ///< vertices as assimp delivered them
-  std::size_t dropped_degenerate = 0;  ///< zero-area triangles dropped (see LoadMesh)
+  std::size_t input_triangles = 0;      ///< triangles read (all meshes of the scene)
+  std::size_t input_vertices = 0;       ///< vertices as assimp delivered them
+  std::size_t dropped_degenerate = 0;   ///< triangles with a repeated vertex dropped (see LoadMesh)
+  std::size_t zero_area_triangles = 0;  ///< kept triangles of exactly zero area (see LoadMesh)
+  bool index_preserving = false;        ///< OBJ: the file's own vertex indices were kept
   std::size_t dropped_non_triangles = 0;  ///< point/line primitives ignored
-  std::size_t num_meshes = 0;          ///< assimp meshes merged
-  bool watertight = false;             ///< IsWatertight() of the result
-  std::vector<std::string> warnings;   ///< human-readable notes (open mesh, ...)
+  std::size_t num_meshes = 0;             ///< assimp meshes merged
+  bool watertight = false;                ///< IsWatertight() of the result
+  std::vector<std::string> warnings;      ///< human-readable notes (open mesh, ...)
 };
 
 /// Loads every mesh of the scene in `path` with assimp (OBJ, STL, PLY, DAE,
 /// OFF, glTF/GLB, ...), applies the node transforms and merges them into one
 /// mesh, scaled by `scale_to_m` (1 for metres, 0.001 for millimetres).
 ///
-/// Vertices are welded by exactly identical position (no tolerance), which
-/// keeps a watertight-by-index file watertight; then every triangle with two
-/// identical corner indices after welding, or an exactly zero cross product,
-/// is dropped (counted in `report->dropped_degenerate`). Assimp's own vertex
-/// joining is not used and its logger is silenced.
+/// Vertex joining (assimp's own aiProcess_JoinIdenticalVertices is not used,
+/// and assimp's logger is silenced): for an OBJ file whose corners can be
+/// matched to the file's `v`/`f` records (single mesh, triangles), corners
+/// are joined by (exact position, OBJ vertex index), i.e. the file's own
+/// topology is kept, including distinct `v` records at identical positions
+/// (the YCB mug, mustard bottle and gelatin box have such; joining them would
+/// create non-manifold edges). Otherwise vertices are welded by exactly
+/// identical position (no tolerance). Then every triangle with a repeated
+/// vertex is dropped (`report->dropped_degenerate`); triangles of exactly
+/// zero area with three distinct vertices are kept (dropping them would open
+/// a closed surface) and counted in `report->zero_area_triangles`.
 ///
 /// @throws std::invalid_argument naming the file when it is missing,
 ///   unreadable, empty, garbage or truncated, has no triangles (after
@@ -60,9 +68,11 @@ void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path);
 /// re-indexes triangles; triangles are kept in order (none dropped).
 TriangleMesh WeldExactDuplicates(const TriangleMesh& mesh);
 
-/// True when, after welding exactly-equal positions, every undirected edge is
-/// used by exactly two triangles and once in each direction (closed, manifold
-/// at edges, consistently oriented). An empty mesh is not watertight.
+/// True when every undirected edge is used by exactly two triangles, once in
+/// each direction (closed, manifold at edges, consistently oriented), either
+/// by the mesh's own indices or after welding exactly-equal positions (so a
+/// triangle soup of a closed surface counts as watertight too). Triangles with
+/// a repeated index make it false. An empty mesh is not watertight.
 bool IsWatertight(const TriangleMesh& mesh);
 
 /// Throws std::invalid_argument (mentioning `what`) if an index is out of

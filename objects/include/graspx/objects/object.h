@@ -39,12 +39,12 @@ class Object {
   /// Options shared by the factories.
   struct Spec {
     std::string name;
-    std::string model = "full";      ///< "full", "primitive", "mesh", "file", ...
-    double density = 1000.0;         ///< kg/m^3, > 0
-    double mass = 0.0;               ///< if > 0: overrides density (density = mass / volume)
+    std::string model = "full";  ///< "full", "primitive", "mesh", "file", ...
+    double density = 1000.0;     ///< kg/m^3, > 0
+    double mass = 0.0;           ///< if > 0: overrides density (density = mass / volume)
     std::string material = "plastic";
-    std::filesystem::path source;    ///< file it came from (may be empty)
-    bool recentre = true;            ///< apply the frame rule above (else F = O)
+    std::filesystem::path source;  ///< file it came from (may be empty)
+    bool recentre = true;          ///< apply the frame rule above (else F = O)
   };
 
   /// A composition of primitives, given in frame F.
@@ -77,8 +77,8 @@ class Object {
   /// Meshes: IsWatertight(mesh). Primitive compositions: true (each primitive
   /// is a closed solid).
   bool watertight() const;
-  const Eigen::Vector3d& bbox_min() const;  ///< in O (exact for primitives)
-  const Eigen::Vector3d& bbox_max() const;  ///< in O
+  const Eigen::Vector3d& bbox_min() const;   ///< in O (exact for primitives)
+  const Eigen::Vector3d& bbox_max() const;   ///< in O
   const Eigen::Isometry3d& X_FileO() const;  ///< pose of O in the source frame F
   const std::filesystem::path& source() const;
   const std::vector<std::string>& warnings() const;
