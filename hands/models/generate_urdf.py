@@ -18,7 +18,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def f(x):
-    s = "%.6f" % x
+    s = "%.10f" % x
     s = s.rstrip("0").rstrip(".") if "." in s else s
     return "0" if s in ("-0", "") else s
 
@@ -62,7 +62,8 @@ class Urdf:
             L.append("    </collision>")
         L.append("  </link>")
 
-    def joint(self, name, parent, child, xyz, rpy, axis, lower, upper, effort, velocity, damping):
+    def joint(self, name, parent, child, xyz, rpy, axis, lower, upper, effort, velocity, damping,
+              mimic=None):
         L = self.lines
         L.append('  <joint name="%s" type="revolute">' % name)
         L.append('    <parent link="%s"/>' % parent)
@@ -72,6 +73,8 @@ class Urdf:
         L.append('    <limit lower="%s" upper="%s" effort="%s" velocity="%s"/>'
                  % (f(lower), f(upper), f(effort), f(velocity)))
         L.append('    <dynamics damping="%s" friction="0"/>' % f(damping))
+        if mimic:
+            L.append('    <mimic joint="%s" multiplier="1" offset="0"/>' % mimic)
         L.append("  </joint>")
 
     def write(self, path):
@@ -138,20 +141,20 @@ def robonaut():
     m = 0.05
     # Thumb.
     u.joint("thumb_j0", "palm", "thumb_base", (0.03302, -0.03048, 0.00635),
-            (PI / 2, 0.174533, -1.309), (0, 0, 1), 0, 1.2217, te, vel, damp)
+            (PI / 2, 0.174532791018, -1.30899687745), (0, 0, 1), 0, 1.2217, te, vel, damp)
     u.link("thumb_base", 2 * m, (0.006, 0, 0), sphere_inertia(2 * m, 0.012),
            [(sphere(0.012), (0.006, 0, 0), (0, 0, 0))])
     u.joint("thumb_j1", "thumb_base", "thumb_proximal", (0.011938, 0, 0), (-PI / 2, 0, 0),
             (0, 0, 1), 0, 1.3963, te, vel, damp)
     u.link("thumb_proximal", m, (0.0154, -0.001, -0.0013), cyl_inertia(m, 0.011, 0.053, "x"))
     u.joint("thumb_j2", "thumb_proximal", "thumb_medial", (0.030734, -0.001905, -0.00254),
-            (0.698132, 0, 0), (0, 0, 1), 0, 1.2217, te, vel, damp)
+            (0.698132284627, 0, 0), (0, 0, 1), 0, 1.2217, te, vel, damp)
     u.link("thumb_medial", m, (0.0197, 0, 0), cyl_inertia(m, 0.011, 0.0614, "x"))
     u.joint("thumb_j3", "thumb_medial", "thumb_distal", (0.03937, 0, 0), (0, 0, 0),
             (0, 0, 1), -0.5236, 1.57, te, vel, damp)
     u.link("thumb_distal", m, (0.015, 0, 0), cyl_inertia(m, 0.01, 0.042, "x"))
     # Index and middle: yaw j0, then three flexion joints (j3 mimics j2).
-    for name, xyz, yaw in (("index", (0.0994647, -0.0271119, -0.0161544), -0.122173),
+    for name, xyz, yaw in (("index", (0.0994647, -0.0271119, -0.0161544), -0.122172725275),
                            ("middle", (0.1064654, -0.00254, -0.0161544), 0.0)):
         base = name + "_base"
         u.joint(name + "_j0", "palm", base, xyz, (0, 0, yaw), (0, 0, 1), -0.3491, 0.3491,
@@ -160,24 +163,25 @@ def robonaut():
                [(sphere(0.01), (0.005, 0, 0), (0, 0, 0))])
         u.joint(name + "_j1", base, name + "_proximal", (0.009652, 0, 0), (PI / 2, 0, 0),
                 (0, 0, 1), 0, 1.57, fe, vel, damp)
-        finger_links(u, name, 1.57, fe, vel, damp, m, 2)
+        finger_links(u, name, 1.57, fe, vel, damp, m, 2, (None, name + "_j2"))
     # Ring and little: j0 flexion at the base, j1 and j2 mimic j0.
-    for name, xyz, rpy in (("ring", (0.10845, 0.01979, -0.01232), (PI / 2, 0, 0.122173)),
+    for name, xyz, rpy in (("ring", (0.10845, 0.01979, -0.01232), (PI / 2, 0, 0.122172725275)),
                            ("little", (0.09464, 0.04038, -0.00609), (1.5359, -0.0873, 0.1745))):
         u.joint(name + "_j0", "palm", name + "_proximal", xyz, rpy, (0, 0, 1), 0, 2.9671,
                 fe, vel, damp)
-        finger_links(u, name, 2.9671, fe, vel, damp, m, 1)
+        finger_links(u, name, 2.9671, fe, vel, damp, m, 1, (name + "_j0", name + "_j0"))
     u.write(os.path.join(HERE, "robonaut", "robonaut.urdf"))
 
 
-def finger_links(u, name, upper, eff, vel, damp, m, first):
-    """proximal (44.45 mm), medial (30.48 mm), distal (24.64 mm to the tip)."""
+def finger_links(u, name, upper, eff, vel, damp, m, first, mimic):
+    """proximal (44.45 mm), medial (30.48 mm), distal (24.64 mm to the tip); mimic =
+    the joints the medial and distal joints mimic 1:1 (None: independent)."""
     u.link(name + "_proximal", m, (0.0222, 0, 0), cyl_inertia(m, 0.01, 0.0645, "x"))
     u.joint("%s_j%d" % (name, first), name + "_proximal", name + "_medial", (0.04445, 0, 0),
-            (0, 0, 0), (0, 0, 1), 0, upper, eff, vel, damp)
+            (0, 0, 0), (0, 0, 1), 0, upper, eff, vel, damp, mimic[0])
     u.link(name + "_medial", m, (0.0152, 0, 0), cyl_inertia(m, 0.01, 0.0505, "x"))
     u.joint("%s_j%d" % (name, first + 1), name + "_medial", name + "_distal", (0.03048, 0, 0),
-            (0, 0, 0), (0, 0, 1), 0, upper, eff, vel, damp)
+            (0, 0, 0), (0, 0, 1), 0, upper, eff, vel, damp, mimic[1])
     u.link(name + "_distal", m, (0.0105, 0, 0), cyl_inertia(m, 0.009, 0.034, "x"))
 
 

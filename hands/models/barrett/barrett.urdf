@@ -21,7 +21,7 @@
     <child link="f1_knuckle"/>
     <origin xyz="0.025 0 0.0415" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="0" upper="3.141593" effort="5" velocity="2"/>
+    <limit lower="0" upper="3.1415926536" effort="5" velocity="2"/>
     <dynamics damping="0.11" friction="0"/>
   </joint>
   <link name="f1_knuckle">
@@ -53,7 +53,7 @@
   <joint name="f1_dist" type="revolute">
     <parent link="f1_proximal"/>
     <child link="f1_distal"/>
-    <origin xyz="0 0.06994 0.003" rpy="0.785398 0 0"/>
+    <origin xyz="0 0.06994 0.003" rpy="0.7853981634 0 0"/>
     <axis xyz="1 0 0"/>
     <limit lower="0" upper="0.8378" effort="5" velocity="2"/>
     <dynamics damping="0.11" friction="0"/>
@@ -70,7 +70,7 @@
     <child link="f2_knuckle"/>
     <origin xyz="-0.025 0 0.0415" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0" upper="3.141593" effort="5" velocity="2"/>
+    <limit lower="0" upper="3.1415926536" effort="5" velocity="2"/>
     <dynamics damping="0.11" friction="0"/>
   </joint>
   <link name="f2_knuckle">
@@ -102,7 +102,7 @@
   <joint name="f2_dist" type="revolute">
     <parent link="f2_proximal"/>
     <child link="f2_distal"/>
-    <origin xyz="0 0.06994 0.003" rpy="0.785398 0 0"/>
+    <origin xyz="0 0.06994 0.003" rpy="0.7853981634 0 0"/>
     <axis xyz="1 0 0"/>
     <limit lower="0" upper="0.8378" effort="5" velocity="2"/>
     <dynamics damping="0.11" friction="0"/>
@@ -132,7 +132,7 @@
   <joint name="f3_dist" type="revolute">
     <parent link="f3_proximal"/>
     <child link="f3_distal"/>
-    <origin xyz="0 -0.06994 0.003" rpy="-0.785398 0 0"/>
+    <origin xyz="0 -0.06994 0.003" rpy="-0.7853981634 0 0"/>
     <axis xyz="-1 0 0"/>
     <limit lower="0" upper="0.8378" effort="5" velocity="2"/>
     <dynamics damping="0.11" friction="0"/>

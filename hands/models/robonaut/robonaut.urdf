@@ -15,7 +15,7 @@
   <joint name="thumb_j0" type="revolute">
     <parent link="palm"/>
     <child link="thumb_base"/>
-    <origin xyz="0.03302 -0.03048 0.00635" rpy="1.570796 0.174533 -1.309"/>
+    <origin xyz="0.03302 -0.03048 0.00635" rpy="1.5707963268 0.174532791 -1.3089968775"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.2217" effort="2" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -34,7 +34,7 @@
   <joint name="thumb_j1" type="revolute">
     <parent link="thumb_base"/>
     <child link="thumb_proximal"/>
-    <origin xyz="0.011938 0 0" rpy="-1.570796 0 0"/>
+    <origin xyz="0.011938 0 0" rpy="-1.5707963268 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.3963" effort="2" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -49,7 +49,7 @@
   <joint name="thumb_j2" type="revolute">
     <parent link="thumb_proximal"/>
     <child link="thumb_medial"/>
-    <origin xyz="0.030734 -0.001905 -0.00254" rpy="0.698132 0 0"/>
+    <origin xyz="0.030734 -0.001905 -0.00254" rpy="0.6981322846 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.2217" effort="2" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -79,7 +79,7 @@
   <joint name="index_j0" type="revolute">
     <parent link="palm"/>
     <child link="index_base"/>
-    <origin xyz="0.099465 -0.027112 -0.016154" rpy="0 0 -0.122173"/>
+    <origin xyz="0.0994647 -0.0271119 -0.0161544" rpy="0 0 -0.1221727253"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.3491" upper="0.3491" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -98,7 +98,7 @@
   <joint name="index_j1" type="revolute">
     <parent link="index_base"/>
     <child link="index_proximal"/>
-    <origin xyz="0.009652 0 0" rpy="1.570796 0 0"/>
+    <origin xyz="0.009652 0 0" rpy="1.5707963268 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.57" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -132,6 +132,7 @@
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.57" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
+    <mimic joint="index_j2" multiplier="1" offset="0"/>
   </joint>
   <link name="index_distal">
     <inertial>
@@ -143,7 +144,7 @@
   <joint name="middle_j0" type="revolute">
     <parent link="palm"/>
     <child link="middle_base"/>
-    <origin xyz="0.106465 -0.00254 -0.016154" rpy="0 0 0"/>
+    <origin xyz="0.1064654 -0.00254 -0.0161544" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.3491" upper="0.3491" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -162,7 +163,7 @@
   <joint name="middle_j1" type="revolute">
     <parent link="middle_base"/>
     <child link="middle_proximal"/>
-    <origin xyz="0.009652 0 0" rpy="1.570796 0 0"/>
+    <origin xyz="0.009652 0 0" rpy="1.5707963268 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.57" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -196,6 +197,7 @@
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="1.57" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
+    <mimic joint="middle_j2" multiplier="1" offset="0"/>
   </joint>
   <link name="middle_distal">
     <inertial>
@@ -207,7 +209,7 @@
   <joint name="ring_j0" type="revolute">
     <parent link="palm"/>
     <child link="ring_proximal"/>
-    <origin xyz="0.10845 0.01979 -0.01232" rpy="1.570796 0 0.122173"/>
+    <origin xyz="0.10845 0.01979 -0.01232" rpy="1.5707963268 0 0.1221727253"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="2.9671" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
@@ -226,6 +228,7 @@
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="2.9671" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
+    <mimic joint="ring_j0" multiplier="1" offset="0"/>
   </joint>
   <link name="ring_medial">
     <inertial>
@@ -241,6 +244,7 @@
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="2.9671" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
+    <mimic joint="ring_j0" multiplier="1" offset="0"/>
   </joint>
   <link name="ring_distal">
     <inertial>
@@ -271,6 +275,7 @@
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="2.9671" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
+    <mimic joint="little_j0" multiplier="1" offset="0"/>
   </joint>
   <link name="little_medial">
     <inertial>
@@ -286,6 +291,7 @@
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="2.9671" effort="1.5" velocity="2"/>
     <dynamics damping="0.1" friction="0"/>
+    <mimic joint="little_j0" multiplier="1" offset="0"/>
   </joint>
   <link name="little_distal">
     <inertial>
