@@ -107,9 +107,14 @@ CREATE TABLE contacts (
   mu REAL NOT NULL,
   PRIMARY KEY (grasp_id, idx)
 ) WITHOUT ROWID;
-CREATE INDEX grasps_by_epsilon ON grasps (object, hand, grasp, mode, epsilon_l1 DESC);
-CREATE INDEX grasps_by_volume ON grasps (object, hand, grasp, mode, volume_l1 DESC);
-CREATE INDEX grasps_by_robustness ON grasps (object, hand, grasp, mode, robustness DESC);
+-- Best-first retrieval per (object, hand, grasp, mode), fully ordered by the
+-- index (ties broken by the rest of the key).
+CREATE INDEX grasps_by_epsilon ON grasps
+  (object, hand, grasp, mode, epsilon_l1 DESC, model, i_theta, i_phi, i_psi, i_retract);
+CREATE INDEX grasps_by_volume ON grasps
+  (object, hand, grasp, mode, volume_l1 DESC, model, i_theta, i_phi, i_psi, i_retract);
+CREATE INDEX grasps_by_robustness ON grasps
+  (object, hand, grasp, mode, robustness DESC, model, i_theta, i_phi, i_psi, i_retract);
 )sql";
 
 constexpr const char* kKeyOrder =
@@ -299,18 +304,19 @@ struct ExperienceDb::Impl {
 
   /// Inserts one validated record (inside an open transaction); true if new.
   bool InsertOne(const GraspRecord& r) {
-    const std::string sql = std::string(
-                                "INSERT INTO grasps (object, model, hand, grasp, mode, i_theta, "
-                                "i_phi, i_psi, i_retract, theta, phi, psi, retract, status, "
-                                "force_closure, epsilon_l1, volume_l1, px, py, pz, qw, qx, qy, "
-                                "qz, pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz, "
-                                "joints, n_contacts, sim_seconds, robustness, extra, build_id, "
-                                "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-                                "?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, "
-                                "?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, ?34, "
-                                "?35, ?36, (SELECT id FROM builds WHERE object = ?1 AND model = "
-                                "?2 AND hand = ?3 AND grasp = ?4 AND mode = ?5), ") +
-                            kNow + ") ON CONFLICT (" + kKeyOrder + ") DO NOTHING";
+    static const std::string sql =
+        std::string(
+            "INSERT INTO grasps (object, model, hand, grasp, mode, i_theta, "
+            "i_phi, i_psi, i_retract, theta, phi, psi, retract, status, "
+            "force_closure, epsilon_l1, volume_l1, px, py, pz, qw, qx, qy, "
+            "qz, pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz, "
+            "joints, n_contacts, sim_seconds, robustness, extra, build_id, "
+            "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+            "?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, "
+            "?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, ?34, "
+            "?35, ?36, (SELECT id FROM builds WHERE object = ?1 AND model = "
+            "?2 AND hand = ?3 AND grasp = ?4 AND mode = ?5), ") +
+        kNow + ") ON CONFLICT (" + kKeyOrder + ") DO NOTHING";
     bool is_new = false;
     {
       Stmt s = Prepare(sql);
@@ -410,7 +416,9 @@ struct ExperienceDb::Impl {
     std::string order;
     if (with_order) {
       if (f.order_by == "epsilon_l1" || f.order_by == "volume_l1" || f.order_by == "robustness") {
-        order = " ORDER BY " + f.order_by + " DESC NULLS LAST, " + kKeyOrder;
+        // SQLite sorts NULL before any value, so DESC puts NULL last (and
+        // "NULLS LAST" would keep the planner from using the index order).
+        order = " ORDER BY " + f.order_by + " DESC, " + kKeyOrder;
       } else if (f.order_by == "key" || f.order_by.empty()) {
         order = std::string(" ORDER BY ") + kKeyOrder;
       } else {
@@ -579,6 +587,7 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
     impl->Exec("PRAGMA synchronous = NORMAL");
   }
   impl->Exec("PRAGMA foreign_keys = ON");
+  impl->Exec("PRAGMA cache_size = -65536");  // 64 MiB page cache per connection
   return ExperienceDb(std::move(impl));
 }
 
