@@ -267,6 +267,10 @@ Object LoadObjectDescription(const fs::path& path, const std::string& model, dou
   if (m.contains("density")) spec.density = PositiveNumber(ctx, m["density"], prefix + "density");
   if (m.contains("mass")) spec.mass = PositiveNumber(ctx, m["mass"], prefix + "mass");
   if (m.contains("material")) spec.material = String(ctx, m["material"], prefix + "material");
+  if (m.contains("recentre")) {
+    if (!m["recentre"].is_boolean()) ctx.Fail(prefix + "recentre", "expected true or false");
+    spec.recentre = m["recentre"].get<bool>();
+  }
   const bool has_prims = m.contains("primitives"), has_mesh = m.contains("mesh");
   if (has_prims == has_mesh) {
     ctx.Fail(prefix + "primitives", "exactly one of \"primitives\" and \"mesh\" is required");
@@ -275,8 +279,12 @@ Object LoadObjectDescription(const fs::path& path, const std::string& model, dou
     fs::path mesh_path = String(ctx, m["mesh"], prefix + "mesh");
     if (mesh_path.is_relative()) mesh_path = path.parent_path() / mesh_path;
     MeshLoadReport report;
-    TriangleMesh mesh = LoadMesh(mesh_path, scale, &report);
-    return Object::FromMesh(mesh, spec, report);
+    try {
+      TriangleMesh mesh = LoadMesh(mesh_path, scale, &report);
+      return Object::FromMesh(mesh, spec, report);
+    } catch (const std::invalid_argument& e) {
+      ctx.Fail(prefix + "mesh", e.what());
+    }
   }
   const json& prims = m["primitives"];
   if (!prims.is_array() || prims.empty()) {

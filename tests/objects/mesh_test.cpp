@@ -173,8 +173,7 @@ void ExpectBad(const fs::path& path, const std::string& why) {
     LoadMesh(path);
     ADD_FAILURE() << "no exception for " << path;
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(path.filename().string()), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(path.filename().string()), std::string::npos) << e.what();
   }
 }
 
@@ -192,8 +191,8 @@ TEST(MeshTest, BadInputThrowsNamingTheFile) {
   WriteFile(dir / "garbage.ply", "ply\n" + garbage);
   ExpectBad(dir / "garbage.ply", "garbage ply");
   // Truncated binary STL: header says 1436 triangles, 3000 bytes present.
-  const std::string stl = graspx::test::ReadFile(
-      SharedDataDir() / "objects/mug/025_mug_google_16k_textured_vhacd.stl");
+  const std::string stl =
+      graspx::test::ReadFile(SharedDataDir() / "objects/mug/025_mug_google_16k_textured_vhacd.stl");
   WriteFile(dir / "truncated.stl", stl.substr(0, 3000));
   ExpectBad(dir / "truncated.stl", "truncated stl");
   WriteFile(dir / "truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2");
@@ -212,7 +211,8 @@ TEST(MeshTest, BadInputThrowsNamingTheFile) {
   ExpectBad(dir / "degenerate.obj", "only degenerate triangles");
   fs::create_directory(dir / "adir.obj");
   ExpectBad(dir / "adir.obj", "directory");
-  WriteFile(dir / "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  WriteFile(dir / "ok.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   EXPECT_THROW(LoadMesh(dir / "ok.obj", 0.0), std::invalid_argument);
   EXPECT_THROW(LoadMesh(dir / "ok.obj", NAN), std::invalid_argument);
   MeshLoadReport report;

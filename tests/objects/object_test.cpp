@@ -5,9 +5,9 @@
 #include <cmath>
 #include <thread>
 
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <gtest/gtest.h>
 
 #include "../test_util.h"
@@ -26,9 +26,8 @@ TEST(ObjectTest, PrimitivesAreRecentredOntoTheTable) {
   spec.name = "stack";
   spec.density = 500;
   // Given in F: a box and a sphere, off-centre and below z = 0.
-  const Object o = Object::FromPrimitives({Box(0.1, 0.2, 0.3, At(1.0, 2.0, -0.5)),
-                                           Sphere(0.05, At(1.0, 2.0, -0.3))},
-                                          spec);
+  const Object o = Object::FromPrimitives(
+      {Box(0.1, 0.2, 0.3, At(1.0, 2.0, -0.5)), Sphere(0.05, At(1.0, 2.0, -0.3))}, spec);
   EXPECT_TRUE(o.X_FileO().translation().isApprox(Vector3d(1.0, 2.0, -0.65)));
   EXPECT_NEAR(o.bbox_min().z(), 0.0, 1e-15);
   EXPECT_NEAR(o.bbox_max().z(), 0.4, 1e-12);  // box -0.65..-0.35, sphere to -0.25

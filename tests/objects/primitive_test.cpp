@@ -21,9 +21,10 @@ constexpr double kPi = std::numbers::pi;
 
 Isometry3d SomePose() {
   Isometry3d X = Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(0.7, Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.4, Vector3d::UnitY()) *
-                Eigen::AngleAxisd(1.1, Vector3d::UnitX()))
-                   .toRotationMatrix();
+  X.linear() =
+      (Eigen::AngleAxisd(0.7, Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.4, Vector3d::UnitY()) *
+       Eigen::AngleAxisd(1.1, Vector3d::UnitX()))
+          .toRotationMatrix();
   X.translation() << 0.03, -0.02, 0.05;
   return X;
 }
@@ -31,8 +32,8 @@ Isometry3d SomePose() {
 /// Independent slice integration of an axisymmetric solid of radius rho(z),
 /// z in [z0, z1] (P frame), unit density: returns {volume, z_com, Izz, Ixx}
 /// (inertias about the COM).
-std::array<double, 4> SliceIntegrate(const std::function<double(double)>& rho, double z0,
-                                     double z1, int n = 200000) {
+std::array<double, 4> SliceIntegrate(const std::function<double(double)>& rho, double z0, double z1,
+                                     int n = 200000) {
   double v = 0, mz = 0, izz = 0, ixx0 = 0;
   const double dz = (z1 - z0) / n;
   for (int i = 0; i < n; ++i) {
@@ -83,10 +84,9 @@ TEST(PrimitiveTest, CylinderInertiaClosedForm) {
 }
 
 TEST(PrimitiveTest, ConeMatchesSliceIntegration) {
-  for (auto [rb, rt, h] : {std::array<double, 3>{0.0325, 0.0125, 0.045},
-                           std::array<double, 3>{0.02, 0.0, 0.05},
-                           std::array<double, 3>{0.0, 0.03, 0.04},
-                           std::array<double, 3>{0.01, 0.03, 0.02}}) {
+  for (auto [rb, rt, h] :
+       {std::array<double, 3>{0.0325, 0.0125, 0.045}, std::array<double, 3>{0.02, 0.0, 0.05},
+        std::array<double, 3>{0.0, 0.03, 0.04}, std::array<double, 3>{0.01, 0.03, 0.02}}) {
     const Primitive p = Cone(rb, rt, h);
     const auto ref =
         SliceIntegrate([&](double z) { return rb + (rt - rb) * (z + h / 2) / h; }, -h / 2, h / 2);
@@ -120,8 +120,8 @@ TEST(PrimitiveTest, CapsuleMatchesSliceIntegration) {
 
 TEST(PrimitiveTest, TriangulationIsClosedAndConvergesToExactMassProperties) {
   const Isometry3d X = SomePose();
-  const std::vector<Primitive> prims = {Box(0.1, 0.05, 0.02, X), Cylinder(0.03, 0.1, X),
-                                        Sphere(0.036, X), Cone(0.0325, 0.0125, 0.045, X),
+  const std::vector<Primitive> prims = {Box(0.1, 0.05, 0.02, X),  Cylinder(0.03, 0.1, X),
+                                        Sphere(0.036, X),         Cone(0.0325, 0.0125, 0.045, X),
                                         Cone(0.03, 0.0, 0.06, X), Capsule(0.02, 0.07, X)};
   for (const Primitive& p : prims) {
     SCOPED_TRACE(std::string(ToString(p.kind)));
@@ -148,8 +148,8 @@ TEST(PrimitiveTest, TriangulationIsClosedAndConvergesToExactMassProperties) {
 
 TEST(PrimitiveTest, SupportAndMaxDistanceAreExact) {
   const Isometry3d X = SomePose();
-  const std::vector<Primitive> prims = {Box(0.1, 0.05, 0.02, X), Cylinder(0.03, 0.1, X),
-                                        Sphere(0.036, X), Cone(0.0325, 0.0125, 0.045, X),
+  const std::vector<Primitive> prims = {Box(0.1, 0.05, 0.02, X),  Cylinder(0.03, 0.1, X),
+                                        Sphere(0.036, X),         Cone(0.0325, 0.0125, 0.045, X),
                                         Cone(0.0, 0.02, 0.03, X), Capsule(0.02, 0.07, X)};
   std::mt19937 rng(7);
   std::normal_distribution<double> g(0.0, 0.05);
@@ -161,8 +161,8 @@ TEST(PrimitiveTest, SupportAndMaxDistanceAreExact) {
       double brute = 0;
       for (const Vector3d& v : fine.vertices) brute = std::max(brute, (v - q).norm());
       const double exact = MaxDistanceFrom(p, q);
-      EXPECT_GE(exact, brute - 1e-12);     // vertices lie on the surface
-      EXPECT_LE(exact, brute + 2e-5);      // and the fine mesh gets close
+      EXPECT_GE(exact, brute - 1e-12);  // vertices lie on the surface
+      EXPECT_LE(exact, brute + 2e-5);   // and the fine mesh gets close
       const Vector3d d(g(rng), g(rng), g(rng));
       double best = -INFINITY;
       for (const Vector3d& v : fine.vertices) best = std::max(best, v.dot(d));
@@ -198,8 +198,10 @@ TEST(PrimitiveTest, ValidationRejectsBadSizes) {
 TEST(MassPropertiesTest, CombineUsesParallelAxisTheorem) {
   // Two equal spheres side by side: closed form of the pair.
   const double r = 0.01, d = 0.05, rho = 1000;
-  const auto a = PrimitiveMassProperties(Sphere(r, Isometry3d(Eigen::Translation3d(-d / 2, 0, 0))), rho);
-  const auto b = PrimitiveMassProperties(Sphere(r, Isometry3d(Eigen::Translation3d(d / 2, 0, 0))), rho);
+  const auto a =
+      PrimitiveMassProperties(Sphere(r, Isometry3d(Eigen::Translation3d(-d / 2, 0, 0))), rho);
+  const auto b =
+      PrimitiveMassProperties(Sphere(r, Isometry3d(Eigen::Translation3d(d / 2, 0, 0))), rho);
   const auto c = Combine({a, b});
   const double m = a.mass;
   EXPECT_NEAR(c.mass, 2 * m, 1e-15);
@@ -208,8 +210,10 @@ TEST(MassPropertiesTest, CombineUsesParallelAxisTheorem) {
   EXPECT_NEAR(c.I_SScm_O(1, 1), 2 * (0.4 * m * r * r + m * d * d / 4), 1e-15);
   // A box split in two halves gives the whole box.
   const auto whole = PrimitiveMassProperties(Box(0.2, 0.1, 0.05), rho);
-  const auto h1 = PrimitiveMassProperties(Box(0.1, 0.1, 0.05, Isometry3d(Eigen::Translation3d(-0.05, 0, 0))), rho);
-  const auto h2 = PrimitiveMassProperties(Box(0.1, 0.1, 0.05, Isometry3d(Eigen::Translation3d(0.05, 0, 0))), rho);
+  const auto h1 = PrimitiveMassProperties(
+      Box(0.1, 0.1, 0.05, Isometry3d(Eigen::Translation3d(-0.05, 0, 0))), rho);
+  const auto h2 = PrimitiveMassProperties(
+      Box(0.1, 0.1, 0.05, Isometry3d(Eigen::Translation3d(0.05, 0, 0))), rho);
   EXPECT_TRUE(Combine({h1, h2}).I_SScm_O.isApprox(whole.I_SScm_O, 1e-12));
 }
 
