@@ -65,7 +65,14 @@ graspx::cli::Runner SetupExport(CLI::App& app) {
     const db::ExperienceDb database = db::ExperienceDb::Open(args->db, db::OpenMode::kReadOnly);
 
     if (args->output.empty()) {
-      db::ExportGrasps(database, std::cout, options);
+      try {
+        db::ExportGrasps(database, std::cout, options);
+      } catch (const std::runtime_error&) {
+        if (std::cout) throw;
+        // stdout closed early (e.g. `graspx export ... | head`): not an internal error.
+        std::cerr << "graspx: error: export: cannot write to stdout (closed pipe?)\n";
+        return 1;
+      }
       return 0;
     }
     // Write next to the target and rename, so a failed export leaves no

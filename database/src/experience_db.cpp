@@ -553,6 +553,10 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
     const std::string msg = impl->db ? sqlite3_errmsg(impl->db) : "out of memory";
     throw std::invalid_argument("cannot open experience database " + Quoted(path) + ": " + msg);
   }
+  if (!impl->read_only && sqlite3_db_readonly(impl->db, "main") == 1) {
+    throw std::invalid_argument("experience database " + Quoted(path) +
+                                " is not writable (permission denied)");
+  }
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_busy_timeout(impl->db, 30000);
 

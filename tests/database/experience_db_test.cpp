@@ -11,11 +11,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <random>
 #include <set>
-#include <iostream>
 #include <thread>
 
 #include "../test_util.h"
@@ -496,6 +496,13 @@ TEST(ExperienceDb, RejectsForeignAndBrokenFiles) {
     raw.Exec("DROP TABLE meta");
   }
   ExpectInvalid(dir / "nometa.db", OpenMode::kReadOnly, "meta");
+  // A write-protected database cannot be opened for writing (root ignores
+  // permissions, so the check only runs for other users).
+  { ExperienceDb::Open(dir / "ro.db", OpenMode::kReadWrite).InsertBatch(MakeRecords(0, 2)); }
+  std::filesystem::permissions(
+      dir / "ro.db", std::filesystem::perms::owner_read | std::filesystem::perms::group_read);
+  if (geteuid() != 0) ExpectInvalid(dir / "ro.db", OpenMode::kReadWrite, "not writable");
+  EXPECT_EQ(ExperienceDb::Open(dir / "ro.db", OpenMode::kReadOnly).CountGrasps(), 2);
   // An empty (zero-byte) file: not a graspx database when reading, a new one
   // when writing.
   WriteFile(dir / "empty.db", "");
