@@ -166,6 +166,10 @@ class HandModel {
   /// non-unit axis, duplicate names, human grasp mapped to an unknown type).
   explicit HandModel(Data data);
 
+  /// An empty placeholder (no links, joints or DOFs) to be assigned a loaded
+  /// model later; not a valid hand for kinematics.
+  HandModel() = default;
+
   const std::string& name() const { return data_.name; }
 
   int num_links() const { return static_cast<int>(data_.links.size()); }
