@@ -158,7 +158,13 @@ enum class Outcome { kDone, kNotClosed, kAuditFail };
 class Epa {
  public:
   Epa(const std::vector<double>& W, int n, double scale)
-      : W_(W), n_(n), scale_(scale), in_p_(n, 0) {}
+      : W_(W), n_(n), scale_(scale), in_p_(n, 0) {
+    facets_.reserve(1024);
+    vis_stamp_.reserve(1024);
+    nvis_stamp_.reserve(1024);
+    excess_.reserve(1024);
+    ridges_.reserve(512);
+  }
 
   // Solves (V - c).a = 1 for the facet's vertices; false if singular or
   // inaccurate.
@@ -384,20 +390,50 @@ class Epa {
       facets_[g].alive = false;
       free_.push_back(g);
     }
-    // Pair sub-ridges: each must appear exactly twice.
-    std::sort(ridges_.begin(), ridges_.end());
-    const double audit = kAuditTol * scale_;
-    for (size_t k = 0; k < ridges_.size(); k += 2) {
-      if (k + 1 >= ridges_.size() || ridges_[k].key != ridges_[k + 1].key) return false;
-      if (k + 2 < ridges_.size() && ridges_[k + 2].key == ridges_[k].key) return false;
-      Facet& A = facets_[ridges_[k].facet];
-      Facet& B = facets_[ridges_[k + 1].facet];
-      A.nb[ridges_[k].j] = ridges_[k + 1].facet;
-      B.nb[ridges_[k + 1].j] = ridges_[k].facet;
-      // Convexity of the new ridge.
-      if (Dot6(A.u, &W_[B.v[ridges_[k + 1].j] * 6]) - A.d > audit) return false;
-      if (Dot6(B.u, &W_[A.v[ridges_[k].j] * 6]) - B.d > audit) return false;
+    // Pair sub-ridges (each must appear exactly twice) through an open-addressing
+    // hash of the packed ids; table slots are invalidated by a stamp, not cleared.
+    size_t cap = 64;
+    while (cap < 2 * ridges_.size()) cap <<= 1;
+    if (table_key_.size() < cap) {
+      table_key_.assign(cap, 0);
+      table_val_.assign(cap, 0);
+      table_stamp_.assign(cap, 0);
     }
+    const size_t mask = cap - 1;
+    const uint32_t tstamp = ++table_epoch_;
+    const double audit = kAuditTol * scale_;
+    int unpaired = 0;
+    for (int r = 0; r < static_cast<int>(ridges_.size()); ++r) {
+      const uint64_t key = ridges_[r].key;
+      size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & mask;
+      while (true) {
+        if (table_stamp_[slot] != tstamp) {
+          table_stamp_[slot] = tstamp;
+          table_key_[slot] = key;
+          table_val_[slot] = r;
+          ++unpaired;
+          break;
+        }
+        if (table_key_[slot] == key) {
+          const int o = table_val_[slot];
+          if (o < 0) return false;  // third occurrence
+          table_val_[slot] = -1;
+          --unpaired;
+          const SubRidge& ra = ridges_[o];
+          const SubRidge& rb = ridges_[r];
+          Facet& A = facets_[ra.facet];
+          Facet& B = facets_[rb.facet];
+          A.nb[ra.j] = rb.facet;
+          B.nb[rb.j] = ra.facet;
+          // Convexity of the new ridge.
+          if (Dot6(A.u, &W_[B.v[rb.j] * 6]) - A.d > audit) return false;
+          if (Dot6(B.u, &W_[A.v[ra.j] * 6]) - B.d > audit) return false;
+          break;
+        }
+        slot = (slot + 1) & mask;
+      }
+    }
+    if (unpaired != 0) return false;
     for (size_t k = 0; k < horizon_.size(); ++k) {
       const Facet& F = facets_[new_[k]];
       const Facet& H = facets_[horizon_[k].h];
@@ -428,6 +464,10 @@ class Epa {
   std::vector<int> visible_, new_;
   std::vector<Horizon> horizon_;
   std::vector<SubRidge> ridges_;
+  std::vector<uint64_t> table_key_;
+  std::vector<int> table_val_;
+  std::vector<uint32_t> table_stamp_;
+  uint32_t table_epoch_ = 0;
   double L_ = 0.0;
   double U_ = std::numeric_limits<double>::infinity();
   int iterations_ = 0;

@@ -29,7 +29,7 @@ void ExpectAgree(const std::vector<Vector6d>& w, const char* what) {
   const double s = Scale(w);
   EXPECT_EQ(fast.force_closure, ref.force_closure)
       << what << " ref eps " << ref.epsilon_l1 << " fast eps " << fast.epsilon_l1;
-  EXPECT_NEAR(fast.epsilon_l1, ref.epsilon_l1, 1e-9 * ref.epsilon_l1 + 2e-15 * s)
+  EXPECT_NEAR(fast.epsilon_l1, ref.epsilon_l1, 1e-9 * ref.epsilon_l1 + 1e-15 * s)
       << what << " n=" << w.size();
   if (fast.force_closure) {
     EXPECT_LE(fast.epsilon_l1, fast.upper_bound);
@@ -276,8 +276,10 @@ struct Generator {
 TEST(Quality, FastMatchesQhullOnRandomSets) {
   Generator gen(20261212);
   int closed = 0, open = 0, total = 0, fallbacks = 0;
-  for (int s = 0; s < 900; ++s) {
-    const int n = 2 + s % 19;  // 2..20 contacts
+  for (int s = 0; s < 1000; ++s) {
+    // 2..20 contacts, skewed towards hand-like small counts (qhull's cost grows fast).
+    const double q = gen.U(0.0, 1.0);
+    const int n = 2 + static_cast<int>(19 * q * q);
     const bool box = s % 3 == 0;
     const bool clustered = s % 2 == 0;
     WrenchSpaceParams params;
