@@ -172,6 +172,12 @@ void ValidateRecord(const GraspRecord& r) {
   if (!r.X_OH.matrix().allFinite() || !r.X_OH_pregrasp.matrix().allFinite()) {
     throw std::invalid_argument(where + ": hand poses must be finite");
   }
+  for (const Eigen::Isometry3d* X : {&r.X_OH, &r.X_OH_pregrasp}) {
+    const Eigen::Matrix3d R = X->linear();
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
+      throw std::invalid_argument(where + ": hand pose rotation is not a rotation matrix");
+    }
+  }
   if (r.robustness && !(*r.robustness >= 0.0 && *r.robustness <= 1.0)) {
     throw std::invalid_argument(where + ": robustness must be in [0, 1]");
   }

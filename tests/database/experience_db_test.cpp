@@ -185,13 +185,14 @@ TEST(ExperienceDb, InsertBatchIsIdempotentAndAtomic) {
   // An invalid record anywhere rejects the whole batch.
   const long long before = db.CountGrasps();
   for (auto bad : {std::string("mode"), std::string("object"), std::string("extra"),
-                   std::string("robustness"), std::string("joints")}) {
+                   std::string("robustness"), std::string("joints"), std::string("pose")}) {
     auto batch = MakeRecords(300, 5);
     if (bad == "mode") batch[3].key.mode = "kinematics";
     if (bad == "object") batch[3].key.object = "";
     if (bad == "extra") batch[3].extra_json = "{not json";
     if (bad == "robustness") batch[3].robustness = 1.5;
     if (bad == "joints") batch[3].joints.push_back(batch[3].joints[0]);
+    if (bad == "pose") batch[3].X_OH.linear() *= 2.0;  // a scaling is not a pose
     EXPECT_THROW(db.InsertBatch(batch), std::invalid_argument) << bad;
     EXPECT_EQ(db.CountGrasps(), before) << bad;
   }
@@ -714,6 +715,51 @@ TEST(ExperienceDb, SurvivesKill9DuringInsertsAndResumes) {
     if (checked++ % 97 == 0) ExpectSameRecord(MakeRecord(index[r.key]), r);
   });
   EXPECT_EQ(checked, kKillTotal);
+}
+
+// Several processes (e.g. MPI ranks) creating and filling the same new file at
+// once: no "database is locked" failure, no duplicate, nothing lost.
+TEST(ExperienceDb, ConcurrentWriterProcesses) {
+  ScratchDir dir;
+  const auto path = dir / "shared.db";
+  constexpr int kWriters = 4;
+  constexpr int kPerWriter = 1200;
+  std::vector<pid_t> pids;
+  for (int w = 0; w < kWriters; ++w) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int code = 0;
+      try {
+        auto db = ExperienceDb::Open(path, OpenMode::kReadWrite);
+        // Writer w covers [w * 600, w * 600 + 1200): half overlaps its neighbour.
+        for (int b = 0; b < kPerWriter; b += 50) db.InsertBatch(MakeRecords(w * 600 + b, 50));
+      } catch (...) {
+        code = 3;
+      }
+      _exit(code);
+    }
+    pids.push_back(pid);
+  }
+  for (pid_t pid : pids) {
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  auto db = ExperienceDb::Open(path, OpenMode::kReadOnly);
+  EXPECT_EQ(db.IntegrityCheck(), "ok");
+  const int expected = (kWriters - 1) * 600 + kPerWriter;
+  EXPECT_EQ(db.CountGrasps(), expected);
+  RawDb raw(path);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasps g WHERE n_contacts != (SELECT count(*) FROM "
+                       "contacts c WHERE c.grasp_id = g.id)"),
+            0);
+  for (int i : {0, 599, 600, 1799, expected - 1}) {
+    const auto r = db.FindGrasp(MakeRecord(i).key);
+    ASSERT_TRUE(r) << i;
+    ExpectSameRecord(MakeRecord(i), *r);
+  }
 }
 
 }  // namespace
