@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -134,6 +135,13 @@ bool ObjIndices(const std::filesystem::path& path, const aiMesh* mesh,
   return true;
 }
 
+/// Silences assimp once per process (its default is a NullLogger unless
+/// someone created a logger; the YCB OBJs make it log missing materials).
+void SilenceAssimp() {
+  static std::once_flag once;
+  std::call_once(once, [] { Assimp::DefaultLogger::kill(); });
+}
+
 std::uint64_t EdgeKey(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
@@ -223,7 +231,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
   if (std::filesystem::file_size(path, ec) == 0) {
     throw std::invalid_argument("mesh file '" + file + "' is empty");
   }
-  Assimp::DefaultLogger::kill();  // silence assimp (NullLogger)
+  SilenceAssimp();
   Assimp::Importer importer;
   // No aiProcess_JoinIdenticalVertices (see mesh.h: we weld exact positions).
   const aiScene* scene = nullptr;
@@ -358,7 +366,7 @@ void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
   scene.mRootNode->mMeshes = new unsigned[1];
   scene.mRootNode->mMeshes[0] = 0;
   scene.mRootNode->mNumMeshes = 1;
-  Assimp::DefaultLogger::kill();
+  SilenceAssimp();
   Assimp::Exporter exporter;
   if (exporter.Export(&scene, format, path.string()) != AI_SUCCESS) {
     throw std::invalid_argument("SaveMesh: could not write '" + path.string() +
