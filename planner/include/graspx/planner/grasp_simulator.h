@@ -1,0 +1,127 @@
+#pragma once
+/// @file
+/// Kinematic grasp simulation: place the preshaped hand at an approach of the
+/// grid, move it along the approach until first contact, close the fingers
+/// (precision grasps back off by the retract distance first), and evaluate
+/// the contacts' wrench-space quality.
+///
+/// Frames: O object frame (the table is the plane z_O = 0, the object rests
+/// on it), H hand base frame, P palm frame (+z_P = approach direction), L link
+/// frames. Lengths in metres, angles in radians.
+///
+/// Motion is advanced conservatively on exact distances (fcl::distance), so
+/// nothing tunnels and nothing penetrates: a translation by delta moves every
+/// hand point by delta; a joint rotation by dq moves a point of a downstream
+/// link by at most dq times a precomputed bound on its distance from the
+/// joint. Each step covers the smallest distance to the object or table
+/// minus half the contact tolerance; a link within `contact_tolerance` of the
+/// object is in contact. See docs/planner.md.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "graspx/hands/hand_model.h"
+#include "graspx/objects/object.h"
+#include "graspx/planner/approach.h"
+#include "graspx/planner/quality.h"
+
+namespace graspx::planner {
+
+/// Outcome class of one grasp (interface.md).
+enum class GraspStatus {
+  kForceClosure,    ///< contacts with force closure
+  kNoForceClosure,  ///< contacts, but no force closure
+  kNoContact,  ///< the hand passed the object without touching it, or no contacts after closing
+  kTableCollision,    ///< the hand meets the table along the approach or in the final grasp
+  kUnreachable,       ///< approach from below the table plane (wrist constraint, see docs)
+  kInitialCollision,  ///< the preshaped hand already intersects the object at the pre-grasp pose
+};
+/// "force_closure", "no_force_closure", "no_contact", "table_collision",
+/// "unreachable", "initial_collision".
+std::string StatusName(GraspStatus status);
+/// All statuses in declaration order.
+const std::vector<GraspStatus>& AllStatuses();
+
+/// Options of the kinematic simulation.
+struct SimulationOptions {
+  /// A link within this distance (m) of the object touches it; motion stops
+  /// between half of it and all of it.
+  double contact_tolerance = 1e-4;
+  /// Extra clearance (m) between the preshaped hand and the object's
+  /// bounding sphere at the pre-grasp pose.
+  double standoff_margin = 0.02;
+  /// Friction pyramid edges for the quality evaluation.
+  int cone_edges = 8;
+  /// Which quality metrics to compute (epsilon is cheap; the volume needs a
+  /// full hull).
+  Metrics metrics = Metrics::kBoth;
+  /// Whether the table (plane z_O = 0) is present.
+  bool table = true;
+};
+
+/// One contact of the final grasp, in O.
+struct GraspContact {
+  Contact contact;   ///< p_OC on the object surface, n_OC into the object, mu
+  int link = -1;     ///< hand link index
+  double gap = 0.0;  ///< distance between link and object at the contact (m, >= 0)
+};
+
+/// Result of one kinematic grasp.
+struct GraspOutcome {
+  GraspStatus status = GraspStatus::kNoContact;
+  QualityResult quality;  ///< zero unless contacts were evaluated
+  std::vector<GraspContact> contacts;
+  Eigen::VectorXd dofs;                                             ///< final DOF values (rad)
+  Eigen::VectorXd joints;                                           ///< final joint positions (rad)
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();           ///< final hand base pose
+  Eigen::Isometry3d X_OH_pregrasp = Eigen::Isometry3d::Identity();  ///< where the approach starts
+  double approach_travel = 0.0;  ///< distance moved along the approach (m)
+  int distance_queries = 0;      ///< fcl::distance calls (diagnostic)
+};
+
+namespace internal {
+struct SimulatorData;  // FCL geometry, defined in grasp_simulator.cpp
+}
+
+/// A kinematic grasp simulator for one object and one hand (a constant model:
+/// all Simulate calls are const and may run concurrently from many threads).
+class GraspSimulator {
+ public:
+  /// @throws std::invalid_argument if the object's material or the options
+  ///   are invalid (tolerance <= 0, cone_edges < 3).
+  GraspSimulator(const objects::Object& object, const hands::HandModel& hand,
+                 const SimulationOptions& options = {});
+  ~GraspSimulator();
+  GraspSimulator(GraspSimulator&&) noexcept;
+  GraspSimulator& operator=(GraspSimulator&&) noexcept;
+
+  const objects::Object& object() const;
+  const hands::HandModel& hand() const;
+  const SimulationOptions& options() const;
+  /// The approach centre c in O: the centre of the object's bounding box.
+  const Eigen::Vector3d& approach_centre() const;
+
+  /// Simulates one grasp of type `grasp_type` (a name of the hand's grasp
+  /// types) from `approach`.
+  /// @throws std::invalid_argument for an unknown grasp type.
+  GraspOutcome Simulate(const std::string& grasp_type, const Approach& approach) const;
+  /// As above with the grasp type already looked up.
+  GraspOutcome Simulate(const hands::GraspType& grasp_type, const Approach& approach) const;
+
+  /// Friction coefficient between the object and hand link `link`.
+  double LinkFriction(int link) const;
+
+  /// Smallest distance (m) between the hand at X_OH with joint positions
+  /// `joints` and the object (negative when they intersect).
+  double HandObjectDistance(const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joints) const;
+  /// Lowest point (z_O, m) of the hand's collision geometry at X_OH, joints.
+  double HandLowestPoint(const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joints) const;
+
+ private:
+  std::unique_ptr<internal::SimulatorData> data_;
+};
+
+}  // namespace graspx::planner

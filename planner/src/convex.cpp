@@ -1,0 +1,454 @@
+#include "convex.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace graspx::planner::geometry {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Vector3d WorldSupport(const Placed& p, const Vector3d& d) {
+  return p.X * p.shape->CoreSupport(p.X.linear().transpose() * d);
+}
+
+struct Vertex {
+  Vector3d w, a, b;  // w = a - b
+};
+
+/// Closest point to the origin on the simplex; reduces it to the supporting
+/// sub-simplex and returns the barycentric weights of the kept vertices.
+/// Returns false when the origin lies inside a (non-degenerate) tetrahedron.
+bool ClosestOnSimplex(std::array<Vertex, 4>& s, int& n, std::array<double, 4>& lambda) {
+  auto keep = [&](std::initializer_list<std::pair<int, double>> kept) {
+    std::array<Vertex, 4> t = s;
+    int m = 0;
+    for (const auto& [i, l] : kept) {
+      t[m] = s[i];
+      lambda[m] = l;
+      ++m;
+    }
+    s = t;
+    n = m;
+  };
+  // Ericson, Real-Time Collision Detection, 5.1.5, with p = origin.
+  auto triangle = [&](int ia, int ib, int ic, std::array<std::pair<int, double>, 3>* out,
+                      int* count) {
+    const Vector3d& a = s[ia].w;
+    const Vector3d& b = s[ib].w;
+    const Vector3d& c = s[ic].w;
+    const Vector3d ab = b - a, ac = c - a, ap = -a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) {
+      (*out)[0] = {ia, 1.0};
+      *count = 1;
+      return;
+    }
+    const Vector3d bp = -b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) {
+      (*out)[0] = {ib, 1.0};
+      *count = 1;
+      return;
+    }
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+      const double v = d1 / (d1 - d3);
+      (*out)[0] = {ia, 1 - v};
+      (*out)[1] = {ib, v};
+      *count = 2;
+      return;
+    }
+    const Vector3d cp = -c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) {
+      (*out)[0] = {ic, 1.0};
+      *count = 1;
+      return;
+    }
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+      const double w = d2 / (d2 - d6);
+      (*out)[0] = {ia, 1 - w};
+      (*out)[1] = {ic, w};
+      *count = 2;
+      return;
+    }
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+      const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+      (*out)[0] = {ib, 1 - w};
+      (*out)[1] = {ic, w};
+      *count = 2;
+      return;
+    }
+    const double denom = 1.0 / (va + vb + vc);
+    const double v = vb * denom, w = vc * denom;
+    (*out)[0] = {ia, 1 - v - w};
+    (*out)[1] = {ib, v};
+    (*out)[2] = {ic, w};
+    *count = 3;
+  };
+  auto point_of = [&](const std::array<std::pair<int, double>, 3>& sel, int count) {
+    Vector3d p = Vector3d::Zero();
+    for (int i = 0; i < count; ++i) p += sel[i].second * s[sel[i].first].w;
+    return p;
+  };
+
+  if (n == 1) {
+    lambda[0] = 1.0;
+    return true;
+  }
+  if (n == 2) {
+    const Vector3d& a = s[0].w;
+    const Vector3d ab = s[1].w - a;
+    const double len2 = ab.squaredNorm();
+    double t = len2 > 0 ? std::clamp(-a.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    if (t <= 0) {
+      keep({{0, 1.0}});
+    } else if (t >= 1) {
+      keep({{1, 1.0}});
+    } else {
+      keep({{0, 1 - t}, {1, t}});
+    }
+    return true;
+  }
+  if (n == 3) {
+    std::array<std::pair<int, double>, 3> sel;
+    int count = 0;
+    triangle(0, 1, 2, &sel, &count);
+    if (count == 1)
+      keep({sel[0]});
+    else if (count == 2)
+      keep({sel[0], sel[1]});
+    else
+      keep({sel[0], sel[1], sel[2]});
+    return true;
+  }
+  // Tetrahedron: the origin is inside when it is on the inner side of every face.
+  static constexpr int kFaces[4][4] = {{0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
+  bool inside = true;
+  double best = kInf;
+  std::array<std::pair<int, double>, 3> best_sel;
+  int best_count = 0;
+  for (const auto& f : kFaces) {
+    const Vector3d& a = s[f[0]].w;
+    const Vector3d nrm = (s[f[1]].w - a).cross(s[f[2]].w - a);
+    const double side_origin = nrm.dot(-a);
+    const double side_opposite = nrm.dot(s[f[3]].w - a);
+    const bool outside =
+        side_origin * side_opposite <= 0 && !(side_origin == 0 && side_opposite != 0);
+    if (!outside) continue;
+    inside = false;
+    std::array<std::pair<int, double>, 3> sel;
+    int count = 0;
+    triangle(f[0], f[1], f[2], &sel, &count);
+    const double d2 = point_of(sel, count).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      best_sel = sel;
+      best_count = count;
+    }
+  }
+  if (inside) return false;
+  if (best_count == 1)
+    keep({best_sel[0]});
+  else if (best_count == 2)
+    keep({best_sel[0], best_sel[1]});
+  else
+    keep({best_sel[0], best_sel[1], best_sel[2]});
+  return true;
+}
+
+double AabbDistance(const Vector3d& lo1, const Vector3d& hi1, const Vector3d& lo2,
+                    const Vector3d& hi2) {
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double g = std::max({0.0, lo1(i) - hi2(i), lo2(i) - hi1(i)});
+    d2 += g * g;
+  }
+  return std::sqrt(d2);
+}
+
+}  // namespace
+
+Convex Convex::Sphere(double r) {
+  Convex c;
+  c.kind = kPoint;
+  c.margin = r;
+  return c;
+}
+Convex Convex::Capsule(double r, double length) {
+  Convex c;
+  c.kind = kSegment;
+  c.half = Vector3d(0, 0, 0.5 * length);
+  c.margin = r;
+  return c;
+}
+Convex Convex::Box(const Vector3d& size) {
+  Convex c;
+  c.kind = kBox;
+  c.half = 0.5 * size;
+  return c;
+}
+Convex Convex::Cylinder(double r, double length) {
+  Convex c;
+  c.kind = kCylinder;
+  c.half = Vector3d(r, r, 0.5 * length);
+  return c;
+}
+Convex Convex::Frustum(double r_bottom, double r_top, double height) {
+  Convex c;
+  c.kind = kFrustum;
+  c.half = Vector3d(r_bottom, r_top, 0.5 * height);
+  return c;
+}
+Convex Convex::Triangle(const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  Convex t;
+  t.kind = kTriangle;
+  t.points = {a, b, c};
+  return t;
+}
+Convex Convex::Polytope(std::vector<Vector3d> vertices) {
+  Convex t;
+  t.kind = kPolytope;
+  t.points = std::move(vertices);
+  return t;
+}
+
+Vector3d Convex::CoreSupport(const Vector3d& d) const {
+  switch (kind) {
+    case kPoint:
+      return Vector3d::Zero();
+    case kSegment:
+      return Vector3d(0, 0, d.z() >= 0 ? half.z() : -half.z());
+    case kBox:
+      return Vector3d(d.x() >= 0 ? half.x() : -half.x(), d.y() >= 0 ? half.y() : -half.y(),
+                      d.z() >= 0 ? half.z() : -half.z());
+    case kCylinder: {
+      const double rho = std::hypot(d.x(), d.y());
+      const double s = rho > 0 ? half.x() / rho : 0.0;
+      return Vector3d(s * d.x(), s * d.y(), d.z() >= 0 ? half.z() : -half.z());
+    }
+    case kFrustum: {
+      const double rho = std::hypot(d.x(), d.y());
+      const Vector3d radial = rho > 0 ? Vector3d(d.x() / rho, d.y() / rho, 0) : Vector3d::Zero();
+      const Vector3d bottom = half.x() * radial - Vector3d(0, 0, half.z());
+      const Vector3d top = half.y() * radial + Vector3d(0, 0, half.z());
+      return d.dot(top) >= d.dot(bottom) ? top : bottom;
+    }
+    case kTriangle:
+    case kPolytope: {
+      int best = 0;
+      double best_dot = -kInf;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const double v = d.dot(points[i]);
+        if (v > best_dot) {
+          best_dot = v;
+          best = static_cast<int>(i);
+        }
+      }
+      return points[best];
+    }
+  }
+  return Vector3d::Zero();
+}
+
+double Convex::BoundingRadius() const {
+  double r = 0;
+  switch (kind) {
+    case kPoint:
+      break;
+    case kSegment:
+      r = half.z();
+      break;
+    case kBox:
+      r = half.norm();
+      break;
+    case kCylinder:
+      r = std::hypot(half.x(), half.z());
+      break;
+    case kFrustum:
+      r = std::hypot(std::max(half.x(), half.y()), half.z());
+      break;
+    case kTriangle:
+    case kPolytope:
+      for (const auto& p : points) r = std::max(r, p.norm());
+      break;
+  }
+  return r + margin;
+}
+
+void Bounds(const Placed& a, Vector3d* lo, Vector3d* hi) {
+  for (int i = 0; i < 3; ++i) {
+    const Vector3d e = Vector3d::Unit(i);
+    (*hi)(i) = WorldSupport(a, e)(i) + a.shape->margin;
+    (*lo)(i) = WorldSupport(a, -e)(i) - a.shape->margin;
+  }
+}
+
+Distance ConvexDistance(const Placed& a, const Placed& b, double tolerance) {
+  std::array<Vertex, 4> s;
+  std::array<double, 4> lambda{1, 0, 0, 0};
+  int n = 0;
+  auto support = [&](const Vector3d& dir) {
+    Vertex v;
+    v.a = WorldSupport(a, dir);
+    v.b = WorldSupport(b, -dir);
+    v.w = v.a - v.b;
+    return v;
+  };
+  Vector3d dir = a.X.translation() - b.X.translation();
+  if (dir.squaredNorm() == 0) dir = Vector3d::UnitX();
+  s[0] = support(-dir);
+  n = 1;
+  Vector3d v = s[0].w;
+  double lower = -kInf;
+  bool intersecting = false;
+  const double margin = a.shape->margin + b.shape->margin;
+  for (int iter = 0; iter < 128; ++iter) {
+    const double vn = v.norm();
+    if (vn <= 1e-14) {
+      intersecting = true;
+      break;
+    }
+    const Vertex w = support(-v);
+    lower = std::max(lower, v.dot(w.w) / vn);
+    // Converged to tolerance, or past the margins (no need to refine a
+    // distance that is certainly positive? No: refine, callers need it).
+    if (vn - lower <= tolerance) break;
+    bool duplicate = false;
+    for (int i = 0; i < n; ++i) duplicate = duplicate || (s[i].w - w.w).squaredNorm() < 1e-28;
+    if (duplicate) break;
+    s[n++] = w;
+    if (!ClosestOnSimplex(s, n, lambda)) {
+      intersecting = true;
+      break;
+    }
+    Vector3d v_new = Vector3d::Zero();
+    for (int i = 0; i < n; ++i) v_new += lambda[i] * s[i].w;
+    if (v_new.squaredNorm() >= v.squaredNorm() * (1 - 1e-15)) {
+      v = v_new;
+      break;  // no progress: v is (numerically) the closest point
+    }
+    v = v_new;
+  }
+  Distance r;
+  Vector3d pa = Vector3d::Zero(), pb = Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    pa += lambda[i] * s[i].a;
+    pb += lambda[i] * s[i].b;
+  }
+  if (intersecting) {
+    r.intersecting = true;
+    r.distance = 0.0;
+    r.lower_bound = -margin;  // nothing certified beyond "not separated"
+    r.p_a = pa;
+    r.p_b = pb;
+    return r;
+  }
+  const double vn = v.norm();
+  const Vector3d u = v / vn;  // from B towards A
+  r.distance = vn - margin;
+  r.lower_bound = std::min(lower, vn) - margin;
+  r.p_a = pa - a.shape->margin * u;
+  r.p_b = pb + b.shape->margin * u;
+  r.intersecting = r.distance <= 0;
+  if (r.intersecting) r.distance = 0.0;
+  return r;
+}
+
+MeshTree::MeshTree(const std::vector<Vector3d>& vertices,
+                   const std::vector<Eigen::Vector3i>& triangles) {
+  tris_.reserve(triangles.size());
+  for (const auto& t : triangles) {
+    tris_.push_back(Convex::Triangle(vertices[t(0)], vertices[t(1)], vertices[t(2)]));
+    tri_lo_.push_back(vertices[t(0)].cwiseMin(vertices[t(1)]).cwiseMin(vertices[t(2)]));
+    tri_hi_.push_back(vertices[t(0)].cwiseMax(vertices[t(1)]).cwiseMax(vertices[t(2)]));
+  }
+  order_.resize(tris_.size());
+  std::iota(order_.begin(), order_.end(), 0);
+  nodes_.reserve(2 * tris_.size() / 2 + 1);
+  if (!tris_.empty()) Build(0, static_cast<int>(tris_.size()));
+}
+
+int MeshTree::Build(int begin, int end) {
+  Node node;
+  node.lo = Vector3d::Constant(kInf);
+  node.hi = Vector3d::Constant(-kInf);
+  for (int i = begin; i < end; ++i) {
+    node.lo = node.lo.cwiseMin(tri_lo_[order_[i]]);
+    node.hi = node.hi.cwiseMax(tri_hi_[order_[i]]);
+  }
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back(node);
+  if (end - begin <= 4) {
+    nodes_[index].begin = begin;
+    nodes_[index].end = end;
+    return index;
+  }
+  int axis = 0;
+  (node.hi - node.lo).maxCoeff(&axis);
+  const int mid = (begin + end) / 2;
+  std::nth_element(
+      order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int x, int y) {
+        return tri_lo_[x](axis) + tri_hi_[x](axis) < tri_lo_[y](axis) + tri_hi_[y](axis);
+      });
+  const int left = Build(begin, mid);
+  const int right = Build(mid, end);
+  nodes_[index].left = left;
+  nodes_[index].right = right;
+  return index;
+}
+
+Distance MeshTree::Query(const Placed& a, double cutoff) const {
+  Distance best;
+  best.distance = kInf;
+  best.lower_bound = cutoff;
+  if (nodes_.empty()) return best;
+  Vector3d lo, hi;
+  Bounds(a, &lo, &hi);
+  double best_upper = cutoff;
+  double best_lower = cutoff;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (AabbDistance(lo, hi, node.lo, node.hi) >= best_upper) continue;
+    if (node.left < 0) {
+      for (int i = node.begin; i < node.end; ++i) {
+        const int t = order_[i];
+        if (AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]) >= best_upper) continue;
+        const Distance d = ConvexDistance(a, Placed{&tris_[t], Isometry3d::Identity()});
+        best_lower = std::min(best_lower, d.lower_bound);
+        if (d.distance < best_upper || (d.intersecting && !best.intersecting)) {
+          best_upper = d.distance;
+          best = d;
+          best.triangle = t;
+        }
+      }
+      continue;
+    }
+    // Visit the nearer child first.
+    const Node& l = nodes_[node.left];
+    const Node& r = nodes_[node.right];
+    const double dl = AabbDistance(lo, hi, l.lo, l.hi);
+    const double dr = AabbDistance(lo, hi, r.lo, r.hi);
+    if (top + 2 > 128) continue;  // cannot happen for a balanced tree of < 2^60 leaves
+    if (dl <= dr) {
+      stack[top++] = node.right;
+      stack[top++] = node.left;
+    } else {
+      stack[top++] = node.left;
+      stack[top++] = node.right;
+    }
+  }
+  best.lower_bound = std::min(best_lower, best.distance);
+  return best;
+}
+
+}  // namespace graspx::planner::geometry

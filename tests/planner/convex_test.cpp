@@ -1,0 +1,158 @@
+// Certified convex distances (GJK) and mesh distances (AABB tree), checked
+// against closed forms and brute-force references.
+#include "../../planner/src/convex.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace graspx::planner::geometry {
+namespace {
+
+double PointBoxDistance(const Vector3d& p, const Vector3d& half) {
+  return (p.cwiseAbs() - half).cwiseMax(0.0).norm();
+}
+
+// Distance from p to a solid cylinder (radius r, half height h) along z; 0 inside.
+double PointCylinderDistance(const Vector3d& p, double r, double h) {
+  const double dr = std::max(0.0, std::hypot(p.x(), p.y()) - r);
+  const double dz = std::max(0.0, std::abs(p.z()) - h);
+  return std::hypot(dr, dz);
+}
+
+Isometry3d RandomPose(std::mt19937& rng, double radius) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Isometry3d X = Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(3 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized())
+                   .toRotationMatrix();
+  X.translation() = radius * Vector3d(u(rng), u(rng), u(rng));
+  return X;
+}
+
+TEST(ConvexDistance, SphereBoxMatchesClosedForm) {
+  std::mt19937 rng(1);
+  const Convex box = Convex::Box(Vector3d(0.07, 0.14, 0.2));
+  const Convex ball = Convex::Sphere(0.01);
+  for (int i = 0; i < 2000; ++i) {
+    const Isometry3d X = RandomPose(rng, 0.2);
+    const double exact = PointBoxDistance(X.translation(), 0.5 * Vector3d(0.07, 0.14, 0.2)) - 0.01;
+    if (exact <= 1e-6) continue;
+    const Distance d = ConvexDistance({&ball, X}, {&box, Isometry3d::Identity()});
+    EXPECT_NEAR(d.distance, exact, 1e-9);
+    EXPECT_LE(d.lower_bound, exact + 1e-12);
+    EXPECT_NEAR((d.p_a - d.p_b).norm(), d.distance, 1e-9);
+  }
+}
+
+TEST(ConvexDistance, CapsuleCylinderMatchesBruteForce) {
+  // FCL's GJK over-estimates this pair by millimetres; ours must not.
+  std::mt19937 rng(2);
+  const Convex can = Convex::Cylinder(0.035, 0.2);
+  const Convex finger = Convex::Capsule(0.0105, 0.04);
+  int checked = 0;
+  for (int i = 0; i < 1500; ++i) {
+    Isometry3d X = RandomPose(rng, 0.1);
+    const Vector3d a = X * Vector3d(0, 0, -0.02), b = X * Vector3d(0, 0, 0.02);
+    double brute = 1e9;
+    for (int k = 0; k <= 4000; ++k) {
+      brute = std::min(brute, PointCylinderDistance(a + (b - a) * (k / 4000.0), 0.035, 0.1));
+    }
+    brute -= 0.0105;
+    if (brute < 1e-4) continue;
+    ++checked;
+    const Distance d = ConvexDistance({&finger, X}, {&can, Isometry3d::Identity()});
+    // Sampling over-estimates the true distance by at most ~(0.04/4000)^2/r.
+    EXPECT_LE(d.lower_bound, brute + 1e-9);
+    EXPECT_NEAR(d.distance, brute, 2e-6);
+    EXPECT_LE(d.distance - d.lower_bound, 1e-8);
+  }
+  EXPECT_GT(checked, 500);
+}
+
+TEST(ConvexDistance, LowerBoundHoldsForEveryPairOfShapes) {
+  // For every pair, the certified lower bound is at most the distance of any
+  // two sampled surface points, and the witnesses realise the upper bound.
+  std::mt19937 rng(3);
+  const std::vector<Convex> shapes = {Convex::Box(Vector3d(0.05, 0.03, 0.08)),
+                                      Convex::Cylinder(0.03, 0.1),
+                                      Convex::Sphere(0.02),
+                                      Convex::Capsule(0.012, 0.05),
+                                      Convex::Frustum(0.04, 0.015, 0.06),
+                                      Convex::Triangle({0, 0, 0}, {0.05, 0, 0}, {0, 0.04, 0.01})};
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    for (std::size_t j = 0; j < shapes.size(); ++j) {
+      for (int t = 0; t < 100; ++t) {
+        const Isometry3d Xa = RandomPose(rng, 0.15), Xb = RandomPose(rng, 0.15);
+        const Distance d = ConvexDistance({&shapes[i], Xa}, {&shapes[j], Xb});
+        if (d.intersecting) continue;
+        EXPECT_LE(d.lower_bound, d.distance + 1e-15);
+        EXPECT_LE(d.distance - d.lower_bound, 1e-8) << i << " " << j;
+        // Sample support points in random directions (points of the surfaces).
+        double sampled = 1e9;
+        for (int k = 0; k < 400; ++k) {
+          const Vector3d da = Vector3d(u(rng), u(rng), u(rng)).normalized();
+          const Vector3d db = Vector3d(u(rng), u(rng), u(rng)).normalized();
+          const Vector3d pa =
+              Xa * (shapes[i].CoreSupport(Xa.linear().transpose() * da)) + shapes[i].margin * da;
+          const Vector3d pb =
+              Xb * (shapes[j].CoreSupport(Xb.linear().transpose() * db)) + shapes[j].margin * db;
+          sampled = std::min(sampled, (pa - pb).norm());
+        }
+        EXPECT_LE(d.lower_bound, sampled + 1e-12);
+      }
+    }
+  }
+}
+
+TEST(ConvexDistance, OverlappingShapesIntersect) {
+  const Convex box = Convex::Box(Vector3d(0.1, 0.1, 0.1));
+  const Convex ball = Convex::Sphere(0.02);
+  Isometry3d X = Isometry3d::Identity();
+  X.translation() = Vector3d(0.06, 0, 0);  // 1 cm deep into the box
+  const Distance d = ConvexDistance({&ball, X}, {&box, Isometry3d::Identity()});
+  EXPECT_TRUE(d.intersecting);
+  EXPECT_LE(d.lower_bound, 0.0);
+}
+
+TEST(MeshTree, MatchesBruteForceOverTriangles) {
+  // A bumpy closed-ish surface: a triangulated height field.
+  std::vector<Vector3d> v;
+  std::vector<Eigen::Vector3i> t;
+  const int n = 24;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = 0.2 * i / n - 0.1, y = 0.2 * j / n - 0.1;
+      v.emplace_back(x, y, 0.01 * std::sin(40 * x) * std::cos(30 * y));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j;
+      t.emplace_back(a, a + n + 1, a + 1);
+      t.emplace_back(a + 1, a + n + 1, a + n + 2);
+    }
+  }
+  const MeshTree tree(v, t);
+  std::vector<Convex> tris;
+  for (const auto& f : t) tris.push_back(Convex::Triangle(v[f(0)], v[f(1)], v[f(2)]));
+  std::mt19937 rng(4);
+  const Convex finger = Convex::Capsule(0.01, 0.04);
+  for (int k = 0; k < 100; ++k) {
+    Isometry3d X = RandomPose(rng, 0.08);
+    X.translation().z() = 0.03 + 0.03 * std::abs(X.translation().z());
+    double brute = 1e9;
+    for (const auto& tri : tris) {
+      brute =
+          std::min(brute, ConvexDistance({&finger, X}, {&tri, Isometry3d::Identity()}).distance);
+    }
+    const Distance d = tree.Query({&finger, X});
+    EXPECT_NEAR(d.distance, brute, 1e-12);
+    EXPECT_LE(d.lower_bound, brute + 1e-12);
+    EXPECT_GE(d.triangle, 0);
+  }
+}
+
+}  // namespace
+}  // namespace graspx::planner::geometry

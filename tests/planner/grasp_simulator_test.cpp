@@ -1,0 +1,283 @@
+// Kinematic grasp simulation: approach grid, approach-until-contact, closing,
+// contacts and status.
+#include "graspx/planner/grasp_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "graspx/hands/library.h"
+#include "graspx/objects/library.h"
+#include "graspx/objects/primitive.h"
+
+namespace graspx::planner {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+objects::Object MakeObject(const std::vector<objects::Primitive>& prims, const std::string& name,
+                           const std::string& material = "plastic") {
+  objects::Object::Spec spec;
+  spec.name = name;
+  spec.model = "primitive";
+  spec.density = 500;
+  spec.material = material;
+  return objects::Object::FromPrimitives(prims, spec);
+}
+
+// Distance of p_O from the surface of a primitive (box or cylinder), exact.
+double SurfaceDistance(const objects::Primitive& prim, const Vector3d& p_O) {
+  const Vector3d p = prim.X_OP.inverse() * p_O;
+  if (prim.kind == objects::PrimitiveKind::kBox) {
+    const Vector3d h = 0.5 * prim.size;
+    const Vector3d q = p.cwiseAbs() - h;
+    const double outside = q.cwiseMax(0.0).norm();
+    const double inside = std::min(q.maxCoeff(), 0.0);
+    return std::abs(outside + inside);
+  }
+  if (prim.kind == objects::PrimitiveKind::kCylinder) {
+    const double r = prim.size.x(), h = 0.5 * prim.size.z();
+    const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - r, std::abs(p.z()) - h);
+    const double outside = q.cwiseMax(0.0).norm();
+    const double inside = std::min(q.maxCoeff(), 0.0);
+    return std::abs(outside + inside);
+  }
+  ADD_FAILURE() << "unsupported primitive in test";
+  return 0;
+}
+
+TEST(ApproachGrid, DefaultSizesMatchTheSeed) {
+  EXPECT_EQ(ApproachGrid::Default(false).size(), 1377);
+  EXPECT_EQ(ApproachGrid::Default(true).size(), 8262);
+  EXPECT_EQ(ApproachGrid::Default(false).ToString(), "9x17x9");
+  EXPECT_EQ(ApproachGrid::Default(true).ToString(), "9x17x9x6");
+}
+
+TEST(ApproachGrid, IndexRoundTripAndRanges) {
+  const ApproachGrid grid = ApproachGrid::Default(true);
+  for (int i = 0; i < grid.size(); i += 97) {
+    const Approach a = grid.at(i);
+    const Approach b = grid.at(a.i_theta, a.i_phi, a.i_psi, a.i_retract);
+    EXPECT_EQ(a.theta, b.theta);
+    EXPECT_EQ(a.retract, b.retract);
+    EXPECT_GE(a.theta, 0.0);
+    EXPECT_LE(a.theta, M_PI + 1e-15);
+    EXPECT_GE(a.phi, 0.0);
+    EXPECT_LT(a.phi, 2 * M_PI);
+    EXPECT_GE(a.retract, 0.005 - 1e-15);
+    EXPECT_LE(a.retract, 0.030 + 1e-15);
+  }
+  EXPECT_EQ(grid.at(grid.size() - 1).theta, M_PI);
+  EXPECT_THROW(grid.at(grid.size()), std::out_of_range);
+  EXPECT_EQ(ApproachGrid::Default(false).at(5).retract, 0.0);
+}
+
+TEST(ApproachGrid, ParseAcceptsAndRejects) {
+  EXPECT_EQ(ApproachGrid::Parse("3x4x5", false).size(), 60);
+  EXPECT_EQ(ApproachGrid::Parse("3x4x5", true).size(), 360);
+  EXPECT_EQ(ApproachGrid::Parse("3x4x5x2", true).size(), 120);
+  for (const char* bad : {"", "3x4", "3x4x", "ax4x5", "3x0x5", "3x4x5x2x1", "-3x4x5", "3x4x5000"}) {
+    EXPECT_THROW(ApproachGrid::Parse(bad, true), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(ApproachGrid::Parse("3x4x5x2", false), std::invalid_argument);
+}
+
+TEST(ApproachGrid, RotationPointsThePalmAtTheCentre) {
+  for (double theta : {0.0, 0.4, M_PI / 2, 2.9}) {
+    for (double phi : {0.0, 1.0, 4.0}) {
+      for (double psi : {0.0, 2.0}) {
+        const Eigen::Matrix3d R = ApproachRotation(theta, phi, psi);
+        EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+        EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+        EXPECT_NEAR((R.col(2) + ApproachDirection(theta, phi)).norm(), 0, 1e-12);
+        Approach a;
+        a.theta = theta;
+        a.phi = phi;
+        a.psi = psi;
+        const Vector3d c(0.1, -0.2, 0.05);
+        const Isometry3d X = PalmPose(a, c, 0.3);
+        // Travelling 0.3 m along +z_P reaches the centre.
+        EXPECT_NEAR((X * Vector3d(0, 0, 0.3) - c).norm(), 0, 1e-12);
+      }
+    }
+  }
+}
+
+class BarrettSimulation : public ::testing::Test {
+ protected:
+  const hands::HandModel& barrett = hands::BuiltinHand("barrett");
+};
+
+TEST_F(BarrettSimulation, WrapOfAStandingCylinderFromTheSideHoldsIt) {
+  const objects::Object can = MakeObject(
+      {objects::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
+  const GraspSimulator sim(can, barrett);
+  const ApproachGrid grid = ApproachGrid::Default(false);
+  // theta = pi/2 (from the side), psi = 0: the fingers curl in a horizontal
+  // plane around the can, the palm touches it.
+  for (int i_phi : {0, 5, 11}) {
+    const GraspOutcome out = sim.Simulate("wrap", grid.at(4, i_phi, 0, 0));
+    EXPECT_EQ(out.status, GraspStatus::kForceClosure) << StatusName(out.status);
+    EXPECT_GE(out.contacts.size(), 3u);
+    EXPECT_GT(out.quality.epsilon_l1, 0.0);
+    bool palm = false;
+    for (const auto& c : out.contacts) palm = palm || c.contact.link == "palm";
+    EXPECT_TRUE(palm);
+  }
+}
+
+TEST_F(BarrettSimulation, ContactsOnTheSurfaceAndNoPenetration) {
+  const objects::Primitive box =
+      objects::Box(0.07, 0.14, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)));
+  const objects::Object obj = MakeObject({box}, "box", "cardboard");
+  const GraspSimulator sim(obj, barrett);
+  const ApproachGrid grid = ApproachGrid::Parse("5x6x3", false);
+  const double tol = sim.options().contact_tolerance;
+  int with_contacts = 0;
+  for (const Approach& a : grid.All()) {
+    const GraspOutcome out = sim.Simulate("wrap", a);
+    if (a.theta > M_PI / 2 + 1e-9) {
+      EXPECT_EQ(out.status, GraspStatus::kUnreachable);
+    }
+    if (out.status == GraspStatus::kUnreachable) continue;
+    // The final hand penetrates neither object nor table (a table collision
+    // found at the pre-grasp pose is reported without moving).
+    EXPECT_GT(sim.HandObjectDistance(out.X_OH, out.joints), 0.0);
+    if (out.status != GraspStatus::kTableCollision) {
+      EXPECT_GT(sim.HandLowestPoint(out.X_OH, out.joints), 0.0);
+    }
+    for (const auto& c : out.contacts) {
+      ++with_contacts;
+      EXPECT_LT(SurfaceDistance(box, c.contact.p_OC), 1e-6 + tol);
+      EXPECT_NEAR(c.contact.n_OC.norm(), 1.0, 1e-9);
+      EXPECT_LT(c.gap, tol);
+      // The inward normal is a face normal of the box pointing inside: a
+      // step along it from the contact lands inside or on the box.
+      EXPECT_NEAR(c.contact.n_OC.cwiseAbs().maxCoeff(), 1.0, 1e-9);
+      const Vector3d inner = box.X_OP.inverse() * (c.contact.p_OC + 1e-3 * c.contact.n_OC);
+      EXPECT_TRUE(((0.5 * box.size).array() - inner.array().abs() > -1e-9).all());
+      EXPECT_GT(c.contact.mu, 0.0);
+    }
+    if (out.status == GraspStatus::kForceClosure) {
+      EXPECT_GE(out.contacts.size(), 2u);
+      EXPECT_GT(out.quality.epsilon_l1, 0.0);
+    }
+  }
+  EXPECT_GT(with_contacts, 0);
+}
+
+TEST_F(BarrettSimulation, ApproachesFromBelowTheTableAreNeverForceClosure) {
+  const objects::Object ball =
+      MakeObject({objects::Sphere(0.04, Isometry3d(Eigen::Translation3d(0, 0, 0.04)))}, "ball");
+  const GraspSimulator sim(ball, barrett);
+  const ApproachGrid grid = ApproachGrid::Parse("9x4x2", false);
+  for (const Approach& a : grid.All()) {
+    if (std::cos(a.theta) >= -1e-9) continue;
+    const GraspOutcome out = sim.Simulate("wrap", a);
+    EXPECT_NE(out.status, GraspStatus::kForceClosure);
+    EXPECT_EQ(out.status, GraspStatus::kUnreachable);
+  }
+}
+
+TEST_F(BarrettSimulation, ApproachThroughEmptySpaceFindsNoContact) {
+  // Two balls 0.5 m apart: the bounding-box centre is empty space, and a
+  // vertical approach through it touches neither.
+  const objects::Object dumbbell =
+      MakeObject({objects::Sphere(0.03, Isometry3d(Eigen::Translation3d(-0.25, 0, 0.03))),
+                  objects::Sphere(0.03, Isometry3d(Eigen::Translation3d(0.25, 0, 0.03)))},
+                 "dumbbell");
+  SimulationOptions options;
+  options.table = false;  // let the hand travel through the whole box
+  const GraspSimulator sim(dumbbell, barrett, options);
+  Approach a;  // theta = 0: from straight above
+  const GraspOutcome out = sim.Simulate("wrap", a);
+  EXPECT_EQ(out.status, GraspStatus::kNoContact);
+  EXPECT_TRUE(out.contacts.empty());
+}
+
+TEST_F(BarrettSimulation, TopDownWrapOfALowBoxHitsTheTableOrHolds) {
+  // Every status a grasp reports must be one of the documented ones and
+  // consistent with its contacts.
+  const objects::Object flat = MakeObject(
+      {objects::Box(0.12, 0.12, 0.02, Isometry3d(Eigen::Translation3d(0, 0, 0.01)))}, "flat");
+  const GraspSimulator sim(flat, barrett);
+  for (const Approach& a : ApproachGrid::Parse("3x3x3", false).All()) {
+    const GraspOutcome out = sim.Simulate("wrap", a);
+    if (out.status == GraspStatus::kTableCollision || out.status == GraspStatus::kNoContact ||
+        out.status == GraspStatus::kUnreachable) {
+      EXPECT_FALSE(out.quality.force_closure);
+      EXPECT_TRUE(out.contacts.empty());
+    }
+  }
+}
+
+TEST_F(BarrettSimulation, PrecisionGraspRetractsBeforeClosing) {
+  const objects::Object can = MakeObject(
+      {objects::Cylinder(0.04, 0.10, Isometry3d(Eigen::Translation3d(0, 0, 0.05)))}, "can");
+  const GraspSimulator sim(can, barrett);
+  Approach near, far;
+  near.retract = 0.005;
+  far.retract = 0.030;
+  const GraspOutcome a = sim.Simulate("precision_disc", near);
+  const GraspOutcome b = sim.Simulate("precision_disc", far);
+  ASSERT_NE(a.status, GraspStatus::kNoContact);
+  // Both stop at the same first contact; the farther retract ends higher.
+  EXPECT_NEAR(a.X_OH.translation().z() - b.X_OH.translation().z(), -0.025, 1e-9);
+}
+
+TEST_F(BarrettSimulation, ResultsAreIdenticalAcrossThreads) {
+  const objects::Object can = MakeObject(
+      {objects::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
+  const GraspSimulator sim(can, barrett);
+  const auto approaches = ApproachGrid::Parse("5x5x3", false).All();
+  std::vector<GraspOutcome> serial;
+  for (const auto& a : approaches) serial.push_back(sim.Simulate("wrap", a));
+  std::vector<GraspOutcome> parallel(approaches.size());
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t) {
+    threads.emplace_back([&, t] {
+      for (std::size_t i = t; i < approaches.size(); i += 3) {
+        parallel[i] = sim.Simulate("wrap", approaches[i]);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (std::size_t i = 0; i < approaches.size(); ++i) {
+    EXPECT_EQ(serial[i].status, parallel[i].status);
+    EXPECT_EQ(serial[i].quality.epsilon_l1, parallel[i].quality.epsilon_l1);
+    EXPECT_EQ(serial[i].quality.volume_l1, parallel[i].quality.volume_l1);
+    EXPECT_EQ(serial[i].contacts.size(), parallel[i].contacts.size());
+    EXPECT_TRUE(serial[i].X_OH.isApprox(parallel[i].X_OH, 0.0));
+  }
+}
+
+TEST(GraspSimulatorBuiltins, EveryHandAndGraspTypeRunsOnEveryBuiltinObject) {
+  for (const std::string hand_name : {"barrett", "robonaut"}) {
+    const auto& hand = hands::BuiltinHand(hand_name);
+    for (const auto& name : objects::BuiltinObjectNames()) {
+      for (const std::string model : {"full", "primitive"}) {
+        const objects::Object obj = objects::LoadObject(name, model);
+        const GraspSimulator sim(obj, hand);
+        for (const auto& g : hand.grasp_types()) {
+          Approach a;
+          a.theta = M_PI / 4;
+          a.retract = g.kind == hands::GraspType::Kind::kPrecision ? 0.01 : 0.0;
+          const GraspOutcome out = sim.Simulate(g, a);
+          EXPECT_NE(out.status, GraspStatus::kInitialCollision)
+              << hand_name << " " << name << " " << model << " " << g.name;
+        }
+      }
+    }
+  }
+}
+
+TEST(GraspSimulatorBuiltins, UnknownGraspTypeIsInvalid) {
+  const objects::Object obj = objects::LoadObject("orange", "primitive");
+  const GraspSimulator sim(obj, hands::BuiltinHand("barrett"));
+  EXPECT_THROW(sim.Simulate("no_such_grasp", Approach{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace graspx::planner
