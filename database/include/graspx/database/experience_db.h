@@ -133,6 +133,8 @@ class ExperienceDb {
   /// `PRAGMA integrity_check` result ("ok" when healthy).
   std::string IntegrityCheck() const;
 
+  /// Implementation detail (connection and statement cache), defined in
+  /// experience_db.cpp; not part of the API.
   struct Impl;
 
  private:
