@@ -1,4 +1,9 @@
+# console_bridge: urdfdom's logger, used directly to capture parse errors.
+set(_graspx_hands_cb "")
+if(TARGET console_bridge::console_bridge)
+  set(_graspx_hands_cb console_bridge::console_bridge)
+endif()
 graspx_add_library(hands
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS ${urdfdom_LIBRARIES} nlohmann_json::nlohmann_json
+  PRIVATE_DEPS ${urdfdom_LIBRARIES} ${_graspx_hands_cb} nlohmann_json::nlohmann_json
   SYSTEM_INCLUDES ${urdfdom_INCLUDE_DIRS})

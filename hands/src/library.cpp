@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 #include <nlohmann/json.hpp>
 
@@ -106,6 +107,43 @@ std::string ReadFile(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// Collects urdfdom's console_bridge messages instead of printing them, so
+/// that a malformed URDF produces one error message (ours) naming the file.
+class CaptureHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!errors.empty()) errors += "; ";
+      errors += text;
+    }
+  }
+  std::string errors;
+};
+
+/// Parses URDF text; throws std::invalid_argument naming `file` on failure.
+urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& file, const std::string& text) {
+  static std::mutex mutex;  // console_bridge's handler is process-global
+  std::lock_guard<std::mutex> lock(mutex);
+  CaptureHandler capture;
+  console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  std::string what;
+  try {
+    model = urdf::parseURDF(text);
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  console_bridge::useOutputHandler(previous);
+  if (!model) {
+    std::string detail = !what.empty() ? what : capture.errors;
+    for (char& c : detail)
+      if (c == '\n' || c == '\r') c = ' ';
+    throw std::invalid_argument(file + ": malformed URDF" + (detail.empty() ? "" : ": " + detail));
+  }
+  return model;
 }
 
 /// Where a URDF link ended up in the model (fixed joints are merged).
@@ -289,14 +327,7 @@ HandModel LoadDescription(const std::string& json_path) {
   data.urdf_path = urdf_path.string();
   if (!fs::is_regular_file(urdf_path, ec))
     ctx.Fail("urdf", "URDF file not found: " + data.urdf_path);
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(ReadFile(data.urdf_path));
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(data.urdf_path + ": malformed URDF: " + e.what());
-  }
-  if (!model)
-    throw std::invalid_argument(data.urdf_path + ": malformed URDF (urdfdom parse failed)");
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdf(data.urdf_path, ReadFile(data.urdf_path));
   std::map<std::string, LinkRef> link_refs;
   std::map<std::string, urdf::JointConstSharedPtr> urdf_joints;
   BuildTree(data.urdf_path, *model, &data, &link_refs, &urdf_joints);
