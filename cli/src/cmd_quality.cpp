@@ -176,7 +176,7 @@ graspx::cli::Runner SetupQuality(CLI::App& app) {
     json doc;
     try {
       doc = json::parse(file);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // syntax error or number overflow
       Bad(opt->input, std::string("invalid JSON: ") + e.what());
     }
     if (!doc.is_object()) Bad(opt->input, "expected a JSON object");
