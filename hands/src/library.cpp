@@ -381,7 +381,10 @@ HandModel LoadDescription(const std::string& json_path) {
                                        dof.name + "')");
       dof.joints.push_back(k);
     }
-    dof.breakaway = jd.value("breakaway", false);
+    if (jd.contains("breakaway")) {
+      if (!jd["breakaway"].is_boolean()) ctx.Fail(path + ".breakaway", "expected true or false");
+      dof.breakaway = jd["breakaway"].get<bool>();
+    }
     dof.breakaway_torque = NumOr(ctx, jd, "breakaway_torque", path, 0.0);
     if (dof.breakaway && !(dof.breakaway_torque > 0.0))
       ctx.Fail(path + ".breakaway_torque", "must be > 0 for a breakaway DOF");
@@ -504,7 +507,8 @@ HandModel LoadDescription(const std::string& json_path) {
     } else {
       ctx.Fail(path + ".kind", "'" + kind + "' is not 'power' or 'precision'");
     }
-    g.description = types[i].value("description", std::string());
+    if (types[i].contains("description"))
+      g.description = Str(ctx, types[i]["description"], path + ".description");
     g.preshape =
         DofVector(ctx, Get(ctx, types[i], "preshape", path), path + ".preshape", data.dofs);
     g.closing_speed = DofVector(ctx, Get(ctx, types[i], "closing_speed", path),

@@ -251,6 +251,67 @@ TEST(Library, InconsistentDescriptions) {
   }
 }
 
+TEST(Library, MutatedDescriptionsNeverThrowAnythingElse) {
+  // Replace every value of both descriptions in turn by values of the wrong
+  // type or range: loading either succeeds or throws std::invalid_argument.
+  for (const std::string& hand : BuiltinHandNames()) {
+    HandCopy copy(hand);
+    const nlohmann::json original = copy.doc;
+    const nlohmann::json flat = original.flatten();
+    const std::vector<nlohmann::json> replacements = {
+        nullptr, "x", -1.0, 1e300, nlohmann::json::array(), true};
+    // Every leaf of the Barrett file, every 4th of the (repetitive) Robonaut one.
+    const int stride = hand == "barrett" ? 1 : 4;
+    int leaf = 0;
+    int loaded = 0, rejected = 0;
+    for (auto it = flat.begin(); it != flat.end(); ++it) {
+      if (leaf++ % stride != 0) continue;
+      for (const nlohmann::json& r : replacements) {
+        copy.doc = original;
+        copy.doc[nlohmann::json::json_pointer(it.key())] = r;
+        try {
+          copy.Load();
+          ++loaded;
+        } catch (const std::invalid_argument&) {
+          ++rejected;
+        } catch (const std::exception& e) {
+          ADD_FAILURE() << hand << " " << it.key() << " = " << r.dump() << ": " << e.what();
+        }
+      }
+    }
+    EXPECT_GT(rejected, 0);
+    EXPECT_GT(loaded, 0);  // e.g. descriptions and benign numbers
+  }
+}
+
+TEST(Library, TruncatedOrEditedUrdfIsInvalidArgument) {
+  HandCopy copy("robonaut");
+  const std::string urdf = ReadFile(copy.dir / "robonaut.urdf");
+  std::vector<std::string> variants;
+  for (int i = 1; i < 25; ++i) variants.push_back(urdf.substr(0, urdf.size() * i / 25));
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string u = urdf;
+    u.replace(u.find(from), from.size(), to);
+    return u;
+  };
+  variants.push_back(replaced("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>"));
+  variants.push_back(replaced("lower=\"0\" upper=\"1.2217\"", "lower=\"2\" upper=\"1\""));
+  variants.push_back(replaced("<mimic joint=\"index_j2\"", "<mimic joint=\"nope\""));
+  variants.push_back(replaced("<parent link=\"palm\"/>", "<parent link=\"nowhere\"/>"));
+  variants.push_back(replaced("<box size=\"0.1 0.082 0.03\"/>", "<mesh filename=\"palm.stl\"/>"));
+  int rejected = 0;
+  for (const std::string& v : variants) {
+    WriteFile(copy.dir / "robonaut.urdf", v);
+    try {
+      LoadHand(copy.json_path.string());
+    } catch (const std::invalid_argument& e) {
+      ++rejected;
+      EXPECT_NE(std::string(e.what()).find("robonaut"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(rejected, static_cast<int>(variants.size()));
+}
+
 TEST(HandModel, ConstructorValidates) {
   HandModel::Data data = BuiltinHand("barrett").data();
   data.dofs[1].lower = 3.0;
