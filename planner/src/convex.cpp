@@ -404,7 +404,7 @@ int MeshTree::Build(int begin, int end) {
   return index;
 }
 
-Distance MeshTree::Query(const Placed& a, double cutoff) const {
+Distance MeshTree::Query(const Placed& a, double cutoff, double slack) const {
   Distance best;
   best.distance = kInf;
   best.lower_bound = cutoff;
@@ -413,16 +413,36 @@ Distance MeshTree::Query(const Placed& a, double cutoff) const {
   Bounds(a, &lo, &hi);
   double best_upper = cutoff;
   double best_lower = cutoff;
+  const double keep = 1.0 - slack;
   int stack[128];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
-    if (AabbDistance(lo, hi, node.lo, node.hi) >= best_upper) continue;
+    double dn = AabbDistance(lo, hi, node.lo, node.hi);
+    if (dn < keep * best_upper && node.left >= 0 && std::isfinite(best_upper)) {
+      // The shape's axis-aligned box is loose for rotated shapes: bound the
+      // node by the exact distance between the shape and the node's box.
+      Convex box;
+      box.kind = Convex::kBox;
+      box.half = 0.5 * (node.hi - node.lo);
+      Isometry3d X = Isometry3d::Identity();
+      X.translation() = 0.5 * (node.hi + node.lo);
+      const Distance db = ConvexDistance(a, Placed{&box, X}, 1e-6);
+      if (!db.intersecting) dn = std::max(dn, db.lower_bound);
+    }
+    if (dn >= keep * best_upper) {
+      best_lower = std::min(best_lower, dn);
+      continue;
+    }
     if (node.left < 0) {
       for (int i = node.begin; i < node.end; ++i) {
         const int t = order_[i];
-        if (AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]) >= best_upper) continue;
+        const double dt = AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]);
+        if (dt >= keep * best_upper) {
+          best_lower = std::min(best_lower, dt);
+          continue;
+        }
         const Distance d = ConvexDistance(a, Placed{&tris_[t], Isometry3d::Identity()});
         best_lower = std::min(best_lower, d.lower_bound);
         if (d.distance < best_upper || (d.intersecting && !best.intersecting)) {

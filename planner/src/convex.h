@@ -74,8 +74,13 @@ class MeshTree {
   MeshTree(const std::vector<Vector3d>& vertices, const std::vector<Eigen::Vector3i>& triangles);
   /// Distance from a placed convex shape to the mesh surface (both in the
   /// mesh frame). Only candidates closer than `cutoff` are examined; the
-  /// result's distance is +inf when nothing is closer.
-  Distance Query(const Placed& a, double cutoff = 1e300) const;
+  /// result's distance is +inf when nothing is closer. With `slack` in
+  /// [0, 1), subtrees whose bounding-box distance exceeds (1 - slack) times
+  /// the best distance found are skipped: the result's lower_bound is then
+  /// still certified and at least (1 - slack) times the true distance, which
+  /// is all conservative advancement needs far from contact, at a fraction
+  /// of the cost of the exact answer (slack = 0).
+  Distance Query(const Placed& a, double cutoff = 1e300, double slack = 0.0) const;
   int num_triangles() const { return static_cast<int>(tris_.size()); }
 
  private:

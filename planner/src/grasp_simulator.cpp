@@ -228,7 +228,11 @@ struct SimulatorData {
         }
       };
       if (mesh) {
-        consider(mesh->Query(shape), -1);
+        // Far from contact a 25 % slack lower bound is enough; near contact
+        // (and for the contact itself) the exact nearest triangle is needed.
+        geometry::Distance dm = mesh->Query(shape, kInf, 0.25);
+        if (dm.lower_bound < 2 * options.contact_tolerance) dm = mesh->Query(shape);
+        consider(dm, -1);
         ++*queries;
       }
       for (std::size_t p = 0; p < parts.size(); ++p) {
@@ -409,8 +413,39 @@ GraspOutcome GraspSimulator::Simulate(const std::string& grasp_type,
   return Simulate(data_->hand.FindGraspType(grasp_type), approach);
 }
 
+double GraspSimulator::PreshapeReach(const hands::GraspType& grasp) const {
+  const auto& d = *data_;
+  const auto& hand = d.hand;
+  const VectorXd q = hands::JointPositions(hand, hands::ClampDofs(hand, grasp.preshape));
+  const Isometry3d X_PH = hand.X_HP().inverse();
+  const auto X_HL = hands::ForwardKinematics(hand, q);
+  double forward = 0.0;
+  for (int l = 0; l < hand.num_links(); ++l) {
+    for (const auto& s : d.links[l].shapes) {
+      const Isometry3d X_PS = X_PH * X_HL[l] * s.X_LS;
+      forward = std::max(forward, X_PS.translation().z() + ShapeBoundingRadius(s));
+    }
+  }
+  return forward;
+}
+
+Isometry3d GraspSimulator::PregraspPose(const hands::GraspType& grasp,
+                                        const Approach& approach) const {
+  const auto& d = *data_;
+  const double standoff = d.bound_radius + PreshapeReach(grasp) + d.options.standoff_margin;
+  return PalmPose(approach, d.centre, standoff) * d.hand.X_HP().inverse();
+}
+
 GraspOutcome GraspSimulator::Simulate(const hands::GraspType& grasp,
                                       const Approach& approach) const {
+  for (double v : {approach.theta, approach.phi, approach.psi, approach.retract}) {
+    if (!std::isfinite(v)) throw std::invalid_argument("approach parameters must be finite");
+  }
+  return SimulateFrom(grasp, PregraspPose(grasp, approach), approach.retract);
+}
+
+GraspOutcome GraspSimulator::SimulateFrom(const hands::GraspType& grasp,
+                                          const Isometry3d& X_OH_start, double retract) const {
   const auto& d = *data_;
   const auto& hand = d.hand;
   const double tol = d.options.contact_tolerance;
@@ -421,33 +456,25 @@ GraspOutcome GraspSimulator::Simulate(const hands::GraspType& grasp,
     throw std::invalid_argument("grasp type '" + grasp.name + "' does not fit hand '" +
                                 hand.name() + "'");
   }
-  for (double v : {approach.theta, approach.phi, approach.psi, approach.retract}) {
-    if (!std::isfinite(v)) throw std::invalid_argument("approach parameters must be finite");
+  if (!std::isfinite(retract) || retract < 0) {
+    throw std::invalid_argument("retract distance must be finite and >= 0");
   }
-  if (approach.retract < 0) throw std::invalid_argument("retract distance must be >= 0");
+  if (!X_OH_start.matrix().allFinite()) throw std::invalid_argument("hand pose must be finite");
+  struct Approach approach;
+  approach.retract = retract;
 
   GraspOutcome out;
   VectorXd dofs = hands::ClampDofs(hand, grasp.preshape);
   VectorXd broke = VectorXd::Constant(n_dofs, kInf);  // DOF value at breakaway
   VectorXd q = hands::JointPositionsWithBreakaway(hand, dofs, broke);
-  const Isometry3d X_PH = hand.X_HP().inverse();
-
-  // Standoff: the preshaped hand's farthest reach ahead of the palm.
-  double forward = 0.0;
-  {
-    const auto X_HL = hands::ForwardKinematics(hand, q);
-    for (int l = 0; l < n_links; ++l) {
-      for (const auto& s : d.links[l].shapes) {
-        const Isometry3d X_PS = X_PH * X_HL[l] * s.X_LS;
-        forward = std::max(forward, X_PS.translation().z() + ShapeBoundingRadius(s));
-      }
-    }
-  }
-  const double standoff = d.bound_radius + forward + d.options.standoff_margin;
-  const Isometry3d X_OP0 = PalmPose(approach, d.centre, standoff);
-  Isometry3d X_OH = X_OP0 * X_PH;
+  const double forward = PreshapeReach(grasp);
+  Isometry3d X_OH = X_OH_start;
   out.X_OH_pregrasp = X_OH;
+  const Isometry3d X_OP0 = X_OH * hand.X_HP();
   const Vector3d dir_O = X_OP0.linear().col(2);  // approach direction z_P in O
+  // Travel limit: past the approach centre by the object's radius and the
+  // fingers' reach (the hand has then passed the object).
+  const double standoff = std::max(0.0, (d.centre - X_OP0.translation()).dot(dir_O));
   int queries = 0;
 
   auto finish = [&](GraspStatus status) {
@@ -459,9 +486,8 @@ GraspOutcome GraspSimulator::Simulate(const hands::GraspType& grasp,
     return out;
   };
 
-  if (d.options.table && ApproachDirection(approach.theta, approach.phi).z() < -1e-9) {
-    return finish(GraspStatus::kUnreachable);
-  }
+  // Wrist constraint: the hand may not come from below the table plane.
+  if (d.options.table && dir_O.z() > 1e-9) return finish(GraspStatus::kUnreachable);
   auto X_OL = d.LinkPoses(X_OH, q);
   if (d.options.table) {
     double z = kInf;

@@ -111,6 +111,25 @@ class GraspSimulator {
   /// As above with the grasp type already looked up.
   GraspOutcome Simulate(const hands::GraspType& grasp_type, const Approach& approach) const;
 
+  /// Executes a grasp from an arbitrary start pose X_OH_start of the hand
+  /// base in O: the preshaped hand moves along its palm's +z_P until first
+  /// contact, precision grasps back off by `retract` (m), then it closes.
+  /// This is how a stored grasp is executed when the object is not where the
+  /// robot believes it to be: pass the stored pre-grasp pose expressed in the
+  /// true object frame. Status kUnreachable when +z_P points upwards (from
+  /// below the table plane).
+  /// @throws std::invalid_argument for a non-finite pose or negative retract.
+  GraspOutcome SimulateFrom(const hands::GraspType& grasp_type, const Eigen::Isometry3d& X_OH_start,
+                            double retract) const;
+
+  /// The pre-grasp pose X_OH of an approach: the palm faces the approach
+  /// centre from the standoff at which the preshaped hand clears the object's
+  /// bounding sphere by `standoff_margin`.
+  Eigen::Isometry3d PregraspPose(const hands::GraspType& grasp_type,
+                                 const Approach& approach) const;
+  /// How far (m) the preshaped hand reaches ahead of the palm along +z_P.
+  double PreshapeReach(const hands::GraspType& grasp_type) const;
+
   /// Friction coefficient between the object and hand link `link`.
   double LinkFriction(int link) const;
 

@@ -1,0 +1,125 @@
+// Command `simulate`: one kinematic grasp of an object by a hand from one
+// approach, with its contacts and quality; optionally exported as a mesh.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "graspx/cli/command.h"
+#include "graspx/cli/common.h"
+#include "graspx/cli/experience.h"
+#include "graspx/hands/library.h"
+#include "graspx/planner/grasp_simulator.h"
+
+namespace graspx::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string object;
+  std::string model = "full";
+  std::string units = "m";
+  std::string hand;
+  std::string grasp;
+  std::string approach;
+  std::string pose = "0,0,0";
+  std::string export_path;
+  double tolerance = 1e-4;
+  int cone_edges = 8;
+  bool json = false;
+};
+
+Runner SetupSimulate(CLI::App& app) {
+  auto opt = std::make_shared<SimulateOptions>();
+  app.add_option("--object", opt->object, "built-in name, mesh file or object description JSON")
+      ->required();
+  app.add_option("--model", opt->model, "object model: full (default) or primitive");
+  app.add_option("--units", opt->units, "units of a mesh file: m (default) or mm");
+  app.add_option("--hand", opt->hand, "hand: barrett or robonaut (or a .hand.json)")->required();
+  app.add_option("--grasp", opt->grasp, "grasp type of the hand (see graspx hands)")->required();
+  app.add_option("--approach", opt->approach,
+                 "THETA,PHI,PSI[,D]: approach direction angles and roll (rad), retract (m)")
+      ->required();
+  app.add_option("--pose", opt->pose, "planar object pose X,Y,YAW on the table (m, m, rad)");
+  app.add_option("--tolerance", opt->tolerance, "contact tolerance (m), default 1e-4");
+  app.add_option("--cone-edges", opt->cone_edges, "friction pyramid edges, default 8");
+  app.add_option("--export", opt->export_path,
+                 "write hand, object and table at the final grasp as a mesh (.obj .ply .stl .glb)");
+  app.add_flag("--json", opt->json, "print JSON");
+  return [opt]() {
+    const std::vector<double> a = ParseNumbers("--approach", opt->approach, 3, true);
+    const std::vector<double> pose = ParseNumbers("--pose", opt->pose, 3);
+    const objects::Object object = LoadObjectArg(opt->object, opt->model, opt->units);
+    const hands::HandModel hand = hands::LoadHand(opt->hand);
+    const hands::GraspType& grasp = hand.FindGraspType(opt->grasp);
+    planner::Approach approach;
+    approach.theta = a[0];
+    approach.phi = a[1];
+    approach.psi = a[2];
+    approach.retract = a.size() > 3 ? a[3] : 0.0;
+    if (approach.retract < 0) throw std::invalid_argument("--approach: retract D must be >= 0");
+    if (grasp.kind == hands::GraspType::Kind::kPower && approach.retract != 0) {
+      Warn("the retract distance is ignored for the power grasp '" + grasp.name + "'");
+      approach.retract = 0;
+    }
+    if (!(opt->tolerance > 0) || opt->tolerance > 0.01) {
+      throw std::invalid_argument("--tolerance must be in (0, 0.01] m");
+    }
+    if (opt->cone_edges < 3 || opt->cone_edges > 64) {
+      throw std::invalid_argument("--cone-edges must be in 3..64");
+    }
+    planner::SimulationOptions so;
+    so.contact_tolerance = opt->tolerance;
+    so.cone_edges = opt->cone_edges;
+    const planner::GraspSimulator sim(object, hand, so);
+    const auto t0 = std::chrono::steady_clock::now();
+    const planner::GraspOutcome out = sim.Simulate(grasp, approach);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const Eigen::Isometry3d X_WO = PlanarPose(pose[0], pose[1], pose[2]);
+    if (!opt->export_path.empty()) {
+      objects::TriangleMesh scene = HandMesh(hand, out.joints, X_WO * out.X_OH);
+      AppendMesh(&scene, ObjectMesh(object, X_WO));
+      AppendMesh(&scene, TableMesh(pose[0], pose[1], 0.0));
+      ExportMesh(scene, opt->export_path);
+    }
+    nlohmann::json doc = OutcomeJson(out, hand, X_WO);
+    doc["object"] = object.name();
+    doc["model"] = object.model();
+    doc["hand"] = hand.name();
+    doc["grasp"] = grasp.name;
+    doc["kind"] = hands::KindName(grasp.kind);
+    doc["approach"] = {{"theta", approach.theta},
+                       {"phi", approach.phi},
+                       {"psi", approach.psi},
+                       {"retract", approach.retract}};
+    doc["mode"] = "kinematic";
+    doc["wall_time"] = seconds;
+    if (opt->json) {
+      PrintJson(doc);
+    } else {
+      std::printf("%s %s (%s) with %s %s: %s\n", object.name().c_str(), object.model().c_str(),
+                  doc["kind"].get<std::string>().c_str(), hand.name().c_str(), grasp.name.c_str(),
+                  doc["status"].get<std::string>().c_str());
+      std::printf("  epsilon_l1 %.6g   volume_l1 %.6g   contacts %zu   %.2f ms\n",
+                  out.quality.epsilon_l1, out.quality.volume_l1, out.contacts.size(),
+                  seconds * 1e3);
+      for (const auto& c : doc["contacts"]) {
+        std::printf("  %-16s p_O = (%+.4f, %+.4f, %+.4f)  n_O = (%+.3f, %+.3f, %+.3f)  mu %.2f\n",
+                    c["link"].get<std::string>().c_str(), c["position"][0].get<double>(),
+                    c["position"][1].get<double>(), c["position"][2].get<double>(),
+                    c["normal"][0].get<double>(), c["normal"][1].get<double>(),
+                    c["normal"][2].get<double>(), c["mu"].get<double>());
+      }
+    }
+    return 0;
+  };
+}
+
+GRASPX_REGISTER_COMMAND("simulate", "simulate one grasp (kinematic) and evaluate its quality",
+                        SetupSimulate);
+
+}  // namespace
+}  // namespace graspx::cli

@@ -1,0 +1,137 @@
+#include "graspx/cli/common.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "graspx/cli/command.h"
+#include "graspx/hands/kinematics.h"
+#include "graspx/objects/library.h"
+#include "graspx/objects/primitive.h"
+
+namespace graspx::cli {
+
+std::vector<double> ParseNumbers(const std::string& flag, const std::string& text, int count,
+                                 bool optional_extra) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string token;
+  while (std::getline(ss, token, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < token.size() && std::isspace(static_cast<unsigned char>(token[used]))) ++used;
+    if (token.empty() || used != token.size() || !std::isfinite(v)) {
+      throw std::invalid_argument(flag + " '" + text + "': '" + token + "' is not a finite number");
+    }
+    values.push_back(v);
+  }
+  if (!text.empty() && text.back() == ',') values.push_back(NAN);  // trailing comma
+  const int n = static_cast<int>(values.size());
+  if (n != count && !(optional_extra && n == count + 1)) {
+    throw std::invalid_argument(flag + " '" + text + "': expected " + std::to_string(count) +
+                                (optional_extra ? " or " + std::to_string(count + 1) : "") +
+                                " comma-separated numbers");
+  }
+  for (double v : values) {
+    if (!std::isfinite(v)) throw std::invalid_argument(flag + " '" + text + "': empty value");
+  }
+  return values;
+}
+
+double UnitsScale(const std::string& units) {
+  if (units == "m") return 1.0;
+  if (units == "mm") return 0.001;
+  throw std::invalid_argument("--units: expected m or mm, got '" + units + "'");
+}
+
+objects::Object LoadObjectArg(const std::string& object, const std::string& model,
+                              const std::string& units) {
+  objects::Object o = objects::LoadObject(object, model, UnitsScale(units));
+  for (const auto& w : o.warnings()) Warn(w);
+  return o;
+}
+
+Eigen::Isometry3d PlanarPose(double x, double y, double yaw, double table_height) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(x, y, table_height);
+  return X;
+}
+
+nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {{"position", Vec3Json(X.translation())}, {"quaternion", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+void AppendMesh(objects::TriangleMesh* a, const objects::TriangleMesh& b) {
+  const int offset = static_cast<int>(a->vertices.size());
+  a->vertices.insert(a->vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const auto& t : b.triangles) a->triangles.push_back(t + Eigen::Vector3i::Constant(offset));
+}
+
+objects::TriangleMesh HandMesh(const hands::HandModel& hand, const Eigen::VectorXd& q,
+                               const Eigen::Isometry3d& X_WH) {
+  objects::TriangleMesh mesh;
+  const auto X_HL = hands::ForwardKinematics(hand, q);
+  for (int l = 0; l < hand.num_links(); ++l) {
+    for (const auto& s : hand.link(l).collision) {
+      const Eigen::Isometry3d X_WS = X_WH * X_HL[l] * s.X_LS;
+      objects::Primitive p;
+      switch (s.kind) {
+        case hands::Shape::kBox:
+          p = objects::Box(s.size.x(), s.size.y(), s.size.z(), X_WS);
+          break;
+        case hands::Shape::kCylinder:
+          p = objects::Cylinder(s.size.x(), s.size.z(), X_WS);
+          break;
+        case hands::Shape::kSphere:
+          p = objects::Sphere(s.size.x(), X_WS);
+          break;
+        case hands::Shape::kCapsule:
+          p = objects::Capsule(s.size.x(), s.size.z(), X_WS);
+          break;
+      }
+      AppendMesh(&mesh, objects::Triangulate(p, 24));
+    }
+  }
+  return mesh;
+}
+
+objects::TriangleMesh ObjectMesh(const objects::Object& object, const Eigen::Isometry3d& X_WO) {
+  objects::TriangleMesh mesh = object.surface();
+  for (auto& v : mesh.vertices) v = X_WO * v;
+  return mesh;
+}
+
+objects::TriangleMesh TableMesh(double x, double y, double height) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, height - 0.01);
+  return objects::Triangulate(objects::Box(1.2, 1.2, 0.02, X));
+}
+
+void ExportMesh(const objects::TriangleMesh& mesh, const std::filesystem::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".glb" && ext != ".gltf") {
+    throw std::invalid_argument("--export '" + path.string() +
+                                "': unsupported format (use .obj, .ply, .stl, .glb or .gltf)");
+  }
+  const std::filesystem::path tmp =
+      path.parent_path() / (".graspx_tmp_" + path.filename().string());
+  try {
+    objects::SaveMesh(mesh, tmp);
+    std::filesystem::rename(tmp, path);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::invalid_argument("--export '" + path.string() + "': " + e.what());
+  }
+}
+
+}  // namespace graspx::cli
