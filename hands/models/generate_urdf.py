@@ -134,8 +134,8 @@ def robonaut():
              "= the source's right_wrist_yaw frame: x towards the fingers, palm "
              "facing +z, thumb on -y. Fixed joints of the source are folded into "
              "the next joint origin.")
-    u.link("palm", 1.0, (0.05, 0.011, -0.021), box_inertia(1.0, 0.1, 0.082, 0.03),
-           [(box((0.1, 0.082, 0.03)), (0.05, 0.011, -0.021), (0, 0, 0))])
+    u.link("palm", 1.0, (0.048, 0.011, -0.021), box_inertia(1.0, 0.096, 0.082, 0.03),
+           [(box((0.096, 0.082, 0.03)), (0.048, 0.011, -0.021), (0, 0, 0))])
     vel, damp = 2.0, 0.1
     te, fe = 2.0, 1.5  # thumb / finger effort (N m); the source's 1e7 is a placeholder
     m = 0.05

@@ -298,7 +298,7 @@ TEST(Library, TruncatedOrEditedUrdfIsInvalidArgument) {
   variants.push_back(replaced("lower=\"0\" upper=\"1.2217\"", "lower=\"2\" upper=\"1\""));
   variants.push_back(replaced("<mimic joint=\"index_j2\"", "<mimic joint=\"nope\""));
   variants.push_back(replaced("<parent link=\"palm\"/>", "<parent link=\"nowhere\"/>"));
-  variants.push_back(replaced("<box size=\"0.1 0.082 0.03\"/>", "<mesh filename=\"palm.stl\"/>"));
+  variants.push_back(replaced("<box size=\"0.096 0.082 0.03\"/>", "<mesh filename=\"palm.stl\"/>"));
   int rejected = 0;
   for (const std::string& v : variants) {
     WriteFile(copy.dir / "robonaut.urdf", v);

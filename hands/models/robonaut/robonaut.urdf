@@ -3,13 +3,13 @@
 <robot name="robonaut">
   <link name="palm">
     <inertial>
-      <origin xyz="0.05 0.011 -0.021" rpy="0 0 0"/>
+      <origin xyz="0.048 0.011 -0.021" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="6.3533e-04" ixy="0" ixz="0" iyy="9.0833e-04" iyz="0" izz="1.3937e-03"/>
+      <inertia ixx="6.3533e-04" ixy="0" ixz="0" iyy="8.4300e-04" iyz="0" izz="1.3283e-03"/>
     </inertial>
     <collision>
-      <origin xyz="0.05 0.011 -0.021" rpy="0 0 0"/>
-      <geometry><box size="0.1 0.082 0.03"/></geometry>
+      <origin xyz="0.048 0.011 -0.021" rpy="0 0 0"/>
+      <geometry><box size="0.096 0.082 0.03"/></geometry>
     </collision>
   </link>
   <joint name="thumb_j0" type="revolute">
