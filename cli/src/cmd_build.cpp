@@ -56,6 +56,7 @@ struct BuildOptions {
   int batch = 512;
   double tolerance = 1e-4;
   int cone_edges = 8;
+  std::string metrics = "auto";
   bool json = false;
   bool quiet = false;
 };
@@ -280,6 +281,13 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
   planner::SimulationOptions so;
   so.contact_tolerance = opt.tolerance;
   so.cone_edges = opt.cone_edges;
+  // "auto": epsilon_l1 for power grasps (their metric), both for precision
+  // grasps (ranked by volume_l1); volume_l1 of power grasps is then NULL.
+  if (opt.metrics == "auto") {
+    so.power_metrics = planner::Metrics::kEpsilon;
+  } else if (opt.metrics == "epsilon_l1") {
+    so.power_metrics = so.precision_metrics = planner::Metrics::kEpsilon;
+  }
   const planner::GraspSimulator sim(object, hand, so);
 
   if (mpi.ranks().rank == 0) {
@@ -308,6 +316,7 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
              {"contact_tolerance", so.contact_tolerance},
              {"standoff_margin", so.standoff_margin},
              {"cone_edges", so.cone_edges},
+             {"metrics", opt.metrics},
              {"kind", hands::KindName(grasp.kind)}}
             .dump();
     info.graspx_version = GRASPX_VERSION;
@@ -399,6 +408,9 @@ Runner SetupBuild(CLI::App& app) {
   app.add_option("--batch", opt->batch, "grasps per database transaction (default 512)");
   app.add_option("--tolerance", opt->tolerance, "contact tolerance (m), default 1e-4");
   app.add_option("--cone-edges", opt->cone_edges, "friction pyramid edges, default 8");
+  app.add_option("--metrics", opt->metrics,
+                 "auto (default: epsilon_l1 for power grasps, both for precision grasps), "
+                 "both, or epsilon_l1");
   app.add_flag("--quiet", opt->quiet, "no progress bar");
   app.add_flag("--json", opt->json, "print a JSON summary");
   return [opt]() {
@@ -411,6 +423,10 @@ Runner SetupBuild(CLI::App& app) {
     }
     if (opt->cone_edges < 3 || opt->cone_edges > 64) {
       throw std::invalid_argument("--cone-edges must be in 3..64");
+    }
+    if (opt->metrics != "auto" && opt->metrics != "both" && opt->metrics != "epsilon_l1") {
+      throw std::invalid_argument("--metrics: expected auto, both or epsilon_l1, got '" +
+                                  opt->metrics + "'");
     }
     std::vector<BuildJob> jobs;
     if (!opt->manifest.empty()) {

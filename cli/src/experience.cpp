@@ -1,5 +1,7 @@
 #include "graspx/cli/experience.h"
 
+#include <cmath>
+
 #include "graspx/cli/common.h"
 
 namespace graspx::cli {
@@ -24,8 +26,11 @@ database::GraspRecord ToRecord(const planner::GraspOutcome& outcome,
   r.retract = approach.retract;
   r.status = planner::StatusName(outcome.status);
   r.force_closure = outcome.status == planner::GraspStatus::kForceClosure;
-  r.epsilon_l1 = outcome.quality.epsilon_l1;
-  r.volume_l1 = outcome.quality.volume_l1;
+  // A metric that was not computed is stored as NULL (NaN), never as 0.
+  const bool evaluated =
+      !outcome.contacts.empty() && outcome.status != planner::GraspStatus::kTableCollision;
+  r.epsilon_l1 = evaluated && !outcome.quality.has_epsilon ? NAN : outcome.quality.epsilon_l1;
+  r.volume_l1 = evaluated && !outcome.quality.has_volume ? NAN : outcome.quality.volume_l1;
   r.X_OH = outcome.X_OH;
   r.X_OH_pregrasp = outcome.X_OH_pregrasp;
   for (int j = 0; j < hand.num_joints(); ++j) {

@@ -755,7 +755,10 @@ GraspOutcome GraspSimulator::SimulateFrom(const hands::GraspType& grasp,
   params.cone_edges = d.options.cone_edges;
   params.p_OCenter = d.object.mass_properties().p_OScm;
   params.torque_scale = d.object.max_radius();
-  out.quality = EvaluateGrasp(contacts, params, d.options.metrics);
+  out.quality =
+      EvaluateGrasp(contacts, params,
+                    grasp.kind == hands::GraspType::Kind::kPrecision ? d.options.precision_metrics
+                                                                     : d.options.power_metrics);
   return finish(out.quality.force_closure ? GraspStatus::kForceClosure
                                           : GraspStatus::kNoForceClosure);
 }

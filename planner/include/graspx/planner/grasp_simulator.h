@@ -55,9 +55,13 @@ struct SimulationOptions {
   double standoff_margin = 0.02;
   /// Friction pyramid edges for the quality evaluation.
   int cone_edges = 8;
-  /// Which quality metrics to compute (epsilon is cheap; the volume needs a
-  /// full hull).
-  Metrics metrics = Metrics::kBoth;
+  /// Which quality metrics to compute for power and for precision grasps.
+  /// epsilon_l1 is cheap (no hull); volume_l1 needs a full 6-D hull, about
+  /// 50x the cost of the whole kinematic simulation. The seed ranks power
+  /// grasps by epsilon_l1 and precision grasps by volume_l1; `graspx build`
+  /// therefore skips the volume of power grasps unless asked (--metrics).
+  Metrics power_metrics = Metrics::kBoth;
+  Metrics precision_metrics = Metrics::kBoth;
   /// Whether the table (plane z_O = 0) is present.
   bool table = true;
 };
