@@ -35,15 +35,11 @@ ApproachGrid ApproachGrid::Parse(const std::string& spec, bool precision) {
       throw std::invalid_argument("--grid '" + spec + "': every count must be in 1..1000");
     }
   }
-  if (parts.size() == 4 && !precision) {
-    throw std::invalid_argument("--grid '" + spec +
-                                "': a retract count is only meaningful for precision grasps");
-  }
   ApproachGrid grid = Default(precision);
   grid.n_theta = parts[0];
   grid.n_phi = parts[1];
   grid.n_psi = parts[2];
-  if (parts.size() == 4) grid.n_retract = parts[3];
+  if (parts.size() == 4 && precision) grid.n_retract = parts[3];
   return grid;
 }
 

@@ -63,7 +63,8 @@ struct ApproachGrid {
   static ApproachGrid Default(bool precision);
   /// Parses "AxBxC" (power) or "AxBxCxD" (precision), e.g. "9x17x9x6".
   /// A three-part spec for a precision grasp keeps the default 6 retracts; a
-  /// four-part spec for a power grasp is an error.
+  /// power grasp uses only the first three parts of a four-part spec (so one
+  /// spec serves `--grasp all`).
   /// @throws std::invalid_argument naming the value for malformed specs,
   ///   counts < 1 or > 1000.
   static ApproachGrid Parse(const std::string& spec, bool precision);
