@@ -37,14 +37,14 @@ struct DynamicOptions {
   double kd = 0.004;             ///< joint damping of the grasp controller (N m s/rad)
   double kv = 0.05;              ///< velocity-controller gain before contact (N m s/rad)
   double fade_time = 0.05;       ///< velocity controller switched off over this time (s)
-  double contact_deceleration = 15.0;  ///< encoder contact detection threshold (rad/s^2)
+  double contact_deceleration = 15.0;   ///< encoder contact detection threshold (rad/s^2)
   double tactile_time_constant = 0.01;  ///< first-order low-pass of the tactile sensors (s)
-  bool lift_test = false;        ///< raise the hand by lift_height after the settle time
-  double lift_height = 0.05;     ///< m
-  double lift_speed = 0.1;       ///< m/s
-  double lift_hold = 0.3;        ///< s held at the top before checking
-  int solver_iterations = 20;    ///< Bullet sequential-impulse iterations
-  int cone_edges = 8;            ///< friction pyramid edges for the quality
+  bool lift_test = false;               ///< raise the hand by lift_height after the settle time
+  double lift_height = 0.05;            ///< m
+  double lift_speed = 0.1;              ///< m/s
+  double lift_hold = 0.3;               ///< s held at the top before checking
+  int solver_iterations = 20;           ///< Bullet sequential-impulse iterations
+  int cone_edges = 8;                   ///< friction pyramid edges for the quality
   planner::Metrics metrics = planner::Metrics::kBoth;
 };
 
@@ -65,7 +65,7 @@ struct DynamicOutcome {
   double final_grasp_force = 0.0;    ///< filtered controlled grasp force f2_act (N)
   double object_displacement = 0.0;  ///< |COM displacement| start -> judgement (m)
   double max_penetration = 0.0;      ///< deepest object contact (table or hand) seen (m, >= 0)
-  bool lifted = false;  ///< lift test: the object rose with the hand (false if not run)
+  bool lifted = false;     ///< lift test: the object rose with the hand (false if not run)
   double sim_time = 0.0;   ///< seconds simulated
   double wall_time = 0.0;  ///< seconds taken
   int steps = 0;           ///< simulation steps
@@ -73,14 +73,14 @@ struct DynamicOutcome {
 
 /// One row of the log (the data of the seed's Fig. 12), one per control step.
 struct GraspLogRow {
-  double t = 0.0;              ///< s
-  int phase = 0;               ///< 0 approach, 1 closing, 2 lift
-  double grasp_force = 0.0;    ///< f2_act, the controlled total grasp force (N)
-  double grasp_force_des = 0.0;  ///< f2_des (N)
+  double t = 0.0;                       ///< s
+  int phase = 0;                        ///< 0 approach, 1 closing, 2 lift
+  double grasp_force = 0.0;             ///< f2_act, the controlled total grasp force (N)
+  double grasp_force_des = 0.0;         ///< f2_des (N)
   double x2 = 0.0, x3 = 0.0, x4 = 0.0;  ///< controller variables (rad)
-  Eigen::VectorXd joints;      ///< joint angles (rad)
-  Eigen::VectorXd dof_torques; ///< controller outputs, per DOF (N m)
-  Eigen::VectorXd tactile;     ///< filtered normal force per controller sensor (N)
+  Eigen::VectorXd joints;               ///< joint angles (rad)
+  Eigen::VectorXd dof_torques;          ///< controller outputs, per DOF (N m)
+  Eigen::VectorXd tactile;              ///< filtered normal force per controller sensor (N)
 };
 
 /// A log of an execution.
