@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace graspx::planner::geometry {
 namespace {
@@ -469,6 +470,36 @@ Distance MeshTree::Query(const Placed& a, double cutoff, double slack) const {
   }
   best.lower_bound = std::min(best_lower, best.distance);
   return best;
+}
+
+Convex HandConvex(const hands::Shape& s) {
+  switch (s.kind) {
+    case hands::Shape::kBox:
+      return Convex::Box(s.size);
+    case hands::Shape::kCylinder:
+      return Convex::Cylinder(s.size.x(), s.size.z());
+    case hands::Shape::kSphere:
+      return Convex::Sphere(s.size.x());
+    case hands::Shape::kCapsule:
+      return Convex::Capsule(s.size.x(), s.size.z());
+  }
+  throw std::invalid_argument("unknown hand collision shape kind");
+}
+
+Convex PrimitiveConvex(const objects::Primitive& p) {
+  switch (p.kind) {
+    case objects::PrimitiveKind::kBox:
+      return Convex::Box(p.size);
+    case objects::PrimitiveKind::kCylinder:
+      return Convex::Cylinder(p.size.x(), p.size.z());
+    case objects::PrimitiveKind::kSphere:
+      return Convex::Sphere(p.size.x());
+    case objects::PrimitiveKind::kCapsule:
+      return Convex::Capsule(p.size.x(), p.size.z());
+    case objects::PrimitiveKind::kCone:
+      return Convex::Frustum(p.size.x(), p.size.y(), p.size.z());
+  }
+  throw std::invalid_argument("unknown primitive kind");
 }
 
 }  // namespace graspx::planner::geometry

@@ -13,6 +13,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "graspx/hands/hand_model.h"
+#include "graspx/objects/primitive.h"
+
 namespace graspx::planner::geometry {
 
 using Eigen::Isometry3d;
@@ -95,5 +98,12 @@ class MeshTree {
   std::vector<int> order_;
   std::vector<Node> nodes_;
 };
+
+/// The convex shape of a hand collision shape (in its shape frame S).
+/// @throws std::invalid_argument for an unknown shape kind.
+Convex HandConvex(const hands::Shape& s);
+/// The convex shape of an object primitive (in its primitive frame).
+/// @throws std::invalid_argument for an unknown primitive kind.
+Convex PrimitiveConvex(const objects::Primitive& p);
 
 }  // namespace graspx::planner::geometry

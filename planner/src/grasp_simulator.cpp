@@ -19,6 +19,9 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
+using geometry::HandConvex;
+using geometry::PrimitiveConvex;
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -56,36 +59,6 @@ double ShapeLowestZ(const hands::Shape& s, const Isometry3d& X_OS) {
       return z - 0.5 * std::abs(R(2, 2)) * s.size.z() - s.size.x();
   }
   return z;
-}
-
-geometry::Convex HandConvex(const hands::Shape& s) {
-  switch (s.kind) {
-    case hands::Shape::kBox:
-      return geometry::Convex::Box(s.size);
-    case hands::Shape::kCylinder:
-      return geometry::Convex::Cylinder(s.size.x(), s.size.z());
-    case hands::Shape::kSphere:
-      return geometry::Convex::Sphere(s.size.x());
-    case hands::Shape::kCapsule:
-      return geometry::Convex::Capsule(s.size.x(), s.size.z());
-  }
-  throw std::invalid_argument("unknown hand collision shape kind");
-}
-
-geometry::Convex PrimitiveConvex(const objects::Primitive& p) {
-  switch (p.kind) {
-    case objects::PrimitiveKind::kBox:
-      return geometry::Convex::Box(p.size);
-    case objects::PrimitiveKind::kCylinder:
-      return geometry::Convex::Cylinder(p.size.x(), p.size.z());
-    case objects::PrimitiveKind::kSphere:
-      return geometry::Convex::Sphere(p.size.x());
-    case objects::PrimitiveKind::kCapsule:
-      return geometry::Convex::Capsule(p.size.x(), p.size.z());
-    case objects::PrimitiveKind::kCone:
-      return geometry::Convex::Frustum(p.size.x(), p.size.y(), p.size.z());
-  }
-  throw std::invalid_argument("unknown primitive kind");
 }
 
 /// Outward surface normal of a primitive at (or near) the surface point p_O.
