@@ -131,6 +131,24 @@ TEST(BuildCli, ResultsDoNotDependOnTheThreadCount) {
             SqlText(two, "SELECT i_theta, i_phi, i_psi, i_retract, grasp FROM grasps ORDER BY id"));
 }
 
+TEST(BuildCli, MpiRanksProduceTheSameRowsAsOneProcess) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  ScratchDir dir;
+  const std::string ranks = (dir / "ranks.db").string(), single = (dir / "single.db").string();
+  const std::string args =
+      " build --object bottle --hand barrett --grasp all --grid 4x6x3x2 --quiet --json";
+  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 '" +
+                          std::string(GRASPX_EXE) + "'" + args + " --db " + ranks + " > " +
+                          (dir / "out.json").string() + " 2>" + (dir / "err.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadFile(dir / "err.txt");
+  // Rank 0 alone prints the summary, with the totals of both ranks.
+  const json doc = json::parse(ReadFile(dir / "out.json"));
+  EXPECT_EQ(doc["ranks"], 2);
+  EXPECT_EQ(doc["evaluated"], 4 * 6 * 3 + 2 * 4 * 6 * 3 * 2);
+  ASSERT_EQ(RunGraspx(args + " --db " + single).exit_code, 0);
+  EXPECT_EQ(SqlText(ranks, kOutcomes), SqlText(single, kOutcomes));
+}
+
 TEST(BuildCli, KillNineAndResumeCompletesWithoutDuplicates) {
   ScratchDir dir;
   const std::string db = (dir / "k.db").string();
