@@ -1,5 +1,7 @@
 #include "graspx/cli/common.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -122,14 +124,22 @@ void ExportMesh(const objects::TriangleMesh& mesh, const std::filesystem::path& 
     throw std::invalid_argument("--export '" + path.string() +
                                 "': unsupported format (use .obj, .ply, .stl, .glb or .gltf)");
   }
-  const std::filesystem::path tmp =
-      path.parent_path() / (".graspx_tmp_" + path.filename().string());
+  // Write into a private temporary folder (an OBJ comes with its .mtl), then
+  // move the files into place: a failed export leaves nothing behind.
+  const std::filesystem::path parent =
+      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  const std::filesystem::path tmp_dir =
+      parent / (".graspx_export_" + std::to_string(::getpid()) + "_" + path.filename().string());
+  std::error_code ec;
   try {
-    objects::SaveMesh(mesh, tmp);
-    std::filesystem::rename(tmp, path);
+    std::filesystem::create_directories(tmp_dir);
+    objects::SaveMesh(mesh, tmp_dir / path.filename());
+    for (const auto& entry : std::filesystem::directory_iterator(tmp_dir)) {
+      std::filesystem::rename(entry.path(), parent / entry.path().filename());
+    }
+    std::filesystem::remove_all(tmp_dir, ec);
   } catch (const std::exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
+    std::filesystem::remove_all(tmp_dir, ec);
     throw std::invalid_argument("--export '" + path.string() + "': " + e.what());
   }
 }

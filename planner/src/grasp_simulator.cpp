@@ -460,7 +460,8 @@ GraspOutcome GraspSimulator::SimulateFrom(const hands::GraspType& grasp,
   };
 
   // Wrist constraint: the hand may not come from below the table plane.
-  if (d.options.table && dir_O.z() > 1e-9) return finish(GraspStatus::kUnreachable);
+  // (1e-5: theta typed as 1.5708 for pi/2 still counts as horizontal.)
+  if (d.options.table && dir_O.z() > 1e-5) return finish(GraspStatus::kUnreachable);
   auto X_OL = d.LinkPoses(X_OH, q);
   if (d.options.table) {
     double z = kInf;
