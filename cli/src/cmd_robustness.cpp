@@ -21,6 +21,7 @@
 #include "graspx/cli/command.h"
 #include "graspx/cli/common.h"
 #include "graspx/database/experience_db.h"
+#include "graspx/dynamics/execute.h"
 #include "graspx/hands/library.h"
 #include "graspx/planner/grasp_simulator.h"
 #include "graspx/planner/robustness.h"
@@ -51,6 +52,8 @@ struct RobustnessArgs {
   std::string csv;
   std::string svg;
   bool no_store = false;
+  bool dynamic = false;
+  bool lift = false;
   bool json = false;
 };
 
@@ -215,10 +218,11 @@ std::string SuccessRateSvg(const std::string& title, const std::vector<Series>& 
         << "\" r=\"3.5\" fill=\"" << colour << "\"><title>error " << Num(p.error)
         << " m: " << p.successes << "/" << p.trials << "</title></circle>\n";
     }
-    const double ly = top + 14 + 16 * s;
-    o << "<line x1=\"" << left + pw - 200 << "\" y1=\"" << ly - 4 << "\" x2=\"" << left + pw - 180
-      << "\" y2=\"" << ly - 4 << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n"
-      << "<text x=\"" << left + pw - 174 << "\" y=\"" << ly << "\">" << XmlEscape(series[s].label)
+    // Legend in the lower left corner, below curves that start high.
+    const double ly = top + ph - 10 - 16.0 * (series.size() - 1 - s);
+    o << "<line x1=\"" << left + 10 << "\" y1=\"" << ly - 4 << "\" x2=\"" << left + 30 << "\" y2=\""
+      << ly - 4 << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n"
+      << "<text x=\"" << left + 36 << "\" y=\"" << ly << "\">" << XmlEscape(series[s].label)
       << "</text>\n";
   }
   o << "</svg>\n";
@@ -254,6 +258,11 @@ Runner SetupRobustness(CLI::App& app) {
   app.add_option("--threads", opt->threads, "worker threads (default: all cores)");
   app.add_option("--csv", opt->csv, "write the levels and per-grasp results as CSV");
   app.add_option("--svg", opt->svg, "write a chart of success rate against error as SVG");
+  app.add_flag("--dynamic", opt->dynamic,
+               "execute every trial with the Bullet dynamics and the tactile grasp controller "
+               "(success: force closure after the settle time)");
+  app.add_flag("--lift", opt->lift,
+               "with --dynamic: success also needs the object to rise with the lifted hand");
   app.add_flag("--no-store", opt->no_store,
                "do not store each tested grasp's success rate in the database's robustness column");
   app.add_flag("--json", opt->json, "print JSON");
@@ -281,6 +290,19 @@ Runner SetupRobustness(CLI::App& app) {
     if (!(opt->rotation_step > 0) || opt->rotation_step > opt->max_rotation) {
       throw std::invalid_argument("--rotation-step " + Num(opt->rotation_step) +
                                   ": must be in (0, --max-rotation] rad");
+    }
+    if (opt->lift && !opt->dynamic) throw std::invalid_argument("--lift needs --dynamic");
+    for (const auto& [flag, path] :
+         {std::pair<std::string, std::string>{"--csv", opt->csv}, {"--svg", opt->svg}}) {
+      if (path.empty()) continue;
+      const std::filesystem::path p(path), dir = p.parent_path().empty() ? "." : p.parent_path();
+      if (!std::filesystem::is_directory(dir)) {
+        throw std::invalid_argument(flag + " '" + path + "': directory '" + dir.string() +
+                                    "' does not exist");
+      }
+      if (std::filesystem::is_directory(p)) {
+        throw std::invalid_argument(flag + " '" + path + "' is a directory");
+      }
     }
     if (!std::filesystem::exists(opt->db)) {
       throw std::invalid_argument("--db '" + opt->db + "': no such file");
@@ -346,7 +368,26 @@ Runner SetupRobustness(CLI::App& app) {
     ro.max_rotation = opt->max_rotation;
     const auto t0 = std::chrono::steady_clock::now();
     const planner::GraspSimulator sim(executed, hand, so);
-    const planner::GraspExecutor execute = planner::KinematicExecutor(sim, grasp, tested);
+    planner::GraspExecutor execute;
+    if (opt->dynamic) {
+      dynamics::DynamicOptions dopt;
+      dopt.cone_edges = so.cone_edges;
+      dopt.metrics = planner::Metrics::kEpsilon;  // closure only
+      dopt.lift_test = opt->lift;
+      const bool lift = opt->lift;
+      execute = [&executed, &hand, &grasp, &tested, dopt, lift](
+                    int g, const Eigen::Isometry3d& X_OH_start) {
+        const dynamics::DynamicOutcome out =
+            dynamics::ExecuteGrasp(executed, hand, grasp, X_OH_start, tested[g].retract, dopt);
+        planner::ExecutionResult r;
+        r.success = out.force_closure && (!lift || out.lifted);
+        r.status = planner::StatusName(out.status);
+        if (out.force_closure && lift && !out.lifted) r.status = "dropped";
+        return r;
+      };
+    } else {
+      execute = planner::KinematicExecutor(sim, grasp, tested);
+    }
     const planner::RobustnessReport report = planner::EvaluateRobustness(tested, execute, ro);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -372,7 +413,8 @@ Runner SetupRobustness(CLI::App& app) {
     doc["hand"] = hand.name();
     doc["grasp"] = grasp.name;
     doc["kind"] = hands::KindName(grasp.kind);
-    doc["mode"] = "kinematic";
+    doc["mode"] = opt->dynamic ? "dynamic" : "kinematic";
+    if (opt->dynamic) doc["lift_test"] = opt->lift;
     doc["seed"] = opt->seed;
     doc["trials"] = opt->trials;
     doc["errors"] = errors;
@@ -458,8 +500,8 @@ Runner SetupRobustness(CLI::App& app) {
       if (executed.model() != planned.model()) label += " -> " + executed.model();
       label += ", " + std::to_string(records.size()) + " grasps";
       const std::string title = planned.name() + ": " + hand.name() + " " + grasp.name +
-                                " (kinematic), " + std::to_string(opt->trials) +
-                                " trials per level";
+                                (opt->dynamic ? " (dynamic), " : " (kinematic), ") +
+                                std::to_string(opt->trials) + " trials per level";
       WriteFileAtomically("--svg", opt->svg, SuccessRateSvg(title, {{label, report.levels}}));
     }
 
@@ -467,13 +509,13 @@ Runner SetupRobustness(CLI::App& app) {
       PrintJson(doc);
       return 0;
     }
-    std::printf("%s %s%s with %s %s (%s): %zu grasps tested, %d trials per level, seed %lld\n",
+    std::printf("%s %s%s with %s %s (%s, %s): %zu grasps tested, %d trials per level, seed %lld\n",
                 planned.name().c_str(), planned.model().c_str(),
                 executed.model() != planned.model()
                     ? (" (executed on " + executed.model() + ")").c_str()
                     : "",
                 hand.name().c_str(), grasp.name.c_str(), hands::KindName(grasp.kind).c_str(),
-                records.size(), opt->trials, opt->seed);
+                opt->dynamic ? "dynamic" : "kinematic", records.size(), opt->trials, opt->seed);
     std::printf("  %10s  %7s  %9s  %12s\n", "error (m)", "trials", "successes", "success rate");
     for (const auto& l : report.levels) {
       std::printf("  %10.4f  %7d  %9d  %12.3f\n", l.error, l.trials, l.successes, l.success_rate);

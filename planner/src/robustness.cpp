@@ -246,8 +246,12 @@ RobustnessReport EvaluateRobustness(const std::vector<RobustGrasp>& grasps,
         if (!scans[s].done) active.push_back(s);
       }
       if (active.empty()) break;
-      const int block = std::max(1, (2 * options.threads + static_cast<int>(active.size()) - 1) /
-                                        static_cast<int>(active.size()));
+      // One thread: exactly the sequential scan. More threads: blocks of at
+      // least 4 steps per scan amortise the rounds (a few executions past a
+      // failure are wasted; they do not change the result).
+      const int n_active = static_cast<int>(active.size());
+      const int block =
+          options.threads == 1 ? 1 : std::max(4, (4 * options.threads + n_active - 1) / n_active);
       struct Job {
         int scan, k;
         bool success;
