@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <BulletCollision/CollisionShapes/btShapeHull.h>
 #include <btBulletDynamicsCommon.h>
 #include <Eigen/Eigenvalues>
 
@@ -44,9 +45,6 @@ Isometry3d Eg(const btTransform& T) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) X.linear()(i, j) = R[i][j];
   X.translation() = Eg(T.getOrigin());
-  // Re-orthonormalise (Bullet is single precision).
-  Eigen::Quaterniond q(X.linear());
-  X.linear() = q.normalized().toRotationMatrix();
   return X;
 }
 
@@ -284,11 +282,15 @@ void Scene::Build(const Isometry3d& X_OH_start) {
   world.getSolverInfo().m_numIterations = opt.solver_iterations;
   const std::string& mat = object.material();
 
-  // Table: a static half-space z <= 0.
+  // Table: a static 4 m x 4 m x 0.2 m slab with its top at z = 0 (a box,
+  // not a plane: a plane's infinite bounds would test every piece of a
+  // decomposed object against it).
   {
-    auto* plane = w.Keep(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0));
-    table = w.AddBody(0, Vector3d::Zero(), plane, Isometry3d::Identity(), kGroupTable,
-                      kGroupHand | kGroupObject);
+    auto* slab = w.Keep(std::make_unique<btBoxShape>(btVector3(2.0, 2.0, 0.1)));
+    slab->setMargin(0.002);
+    Isometry3d X_WT = Isometry3d::Identity();
+    X_WT.translation() = Vector3d(0, 0, -0.1);
+    table = w.AddBody(0, Vector3d::Zero(), slab, X_WT, kGroupTable, kGroupHand | kGroupObject);
     table->setFriction(planner::FrictionCoefficient(mat, "wood"));
   }
 
@@ -307,12 +309,24 @@ void Scene::Build(const Isometry3d& X_OH_start) {
       }
     } else {
       const Vector3d ext = object.bbox_max() - object.bbox_min();
-      const double cell = std::max(ext.maxCoeff() / 8.0, 1e-3);
+      // Cells of a quarter of the largest extent, at most 3 cm (the YCB mug:
+      // 2.9 cm, 40 pieces): finer cells cost time in every contact query.
+      const double cell = std::max(std::min(ext.maxCoeff() / 4.0, 0.03), 1e-3);
       for (const auto& pts : DecomposeMesh(object.mesh(), cell)) {
+        btConvexHullShape raw;
+        for (const auto& p : pts) raw.addPoint(Bt(X_BO * p), false);
+        raw.recalcLocalAabb();
+        raw.setMargin(0.0);
+        // Reduced hull: the support points along Bullet's 42 sample
+        // directions (btShapeHull), so that GJK support queries stay cheap.
+        btShapeHull reduced(&raw);
+        reduced.buildHull(0.0);
         auto hull = std::make_unique<btConvexHullShape>();
-        for (const auto& p : pts) hull->addPoint(Bt(X_BO * p), false);
+        for (int i = 0; i < reduced.numVertices(); ++i)
+          hull->addPoint(reduced.getVertexPointer()[i], false);
+        if (reduced.numVertices() == 0)
+          for (const auto& p : pts) hull->addPoint(Bt(X_BO * p), false);
         hull->recalcLocalAabb();
-        hull->optimizeConvexHull();
         hull->setMargin(0.0005);
         compound->addChildShape(btTransform::getIdentity(), hull.get());
         w.shapes.push_back(std::move(hull));
@@ -522,6 +536,7 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
   check(opt.desired_force > 0 && std::isfinite(opt.desired_force), "desired_force");
   check(opt.kp >= 0 && std::isfinite(opt.kp), "kp");
   check(opt.kd >= 0 && std::isfinite(opt.kd), "kd");
+  check(opt.ki >= 0 && std::isfinite(opt.ki), "ki");
   check(opt.kv > 0 && std::isfinite(opt.kv), "kv");
   check(opt.fade_time > 0 && std::isfinite(opt.fade_time), "fade_time");
   check(opt.contact_deceleration > 0, "contact_deceleration");
@@ -596,11 +611,15 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
           if (f.sensor_link != link) continue;
           const Isometry3d X_WS = sc.LinkPose(link) * f.sensor.X_LS;
           const Vector3d p_S = X_WS.inverse() * p_W;
-          constexpr double kMargin = 0.002;
+          // The pad and its rim: contacts within kMargin of the patch
+          // whose normal faces the sensing direction (a pad on a rounded
+          // link also senses the force of a contact just past its edge).
+          constexpr double kMargin = 0.01;
+          const double along = std::abs(Eg(cp.m_normalWorldOnB).dot(X_WS.linear().col(2)));
           if (std::abs(p_S.x()) <= f.sensor.size.x() / 2 + kMargin &&
-              std::abs(p_S.y()) <= f.sensor.size.y() / 2 + kMargin && std::abs(p_S.z()) < 0.005) {
-            const Vector3d n_W = Eg(cp.m_normalWorldOnB);
-            f.raw += fn * std::abs(n_W.dot(X_WS.linear().col(2)));
+              std::abs(p_S.y()) <= f.sensor.size.y() / 2 + kMargin && std::abs(p_S.z()) < 0.012 &&
+              along > 0.3) {
+            f.raw += fn * along;
           }
         }
       }
@@ -640,7 +659,7 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
   double max_pen = 0.0;
   double grasp_start = -1.0;  // first finger contact (s)
   double f_start = 0.0;       // f2_act at grasp_start
-  double f2_act = 0.0, f2_des = 0.0;
+  double f2_act = 0.0, f2_des = 0.0, force_integral = 0.0;
   double x3_start = 0.0;
   std::vector<double> rel_start;  // stability offsets at grasp_start
   double x2 = 0, x3 = 0, x4 = 0;
@@ -723,7 +742,16 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
       f2_des = f_start + (opt.desired_force - f_start) * r;
       const double x3_des = x3_start * (1 - r);
       const double e2 = f2_des - f2_act;
-      const double f2 = f2_des + opt.kp * e2;  // feed-forward + P (D(1,1) = kp)
+      // Feed-forward + P (D(1,1) = kp) + integral (removes the steady-state
+      // error of the pure P controller; clamped against windup).
+      // Integrated only once every finger touches and the ramp is done.
+      bool all_touch = true;
+      for (const auto& f : sc.fingers) all_touch = all_touch && f.t_contact >= 0;
+      if (all_touch && r >= 1.0 && opt.ki > 0) {
+        const double cap = 0.3 * opt.desired_force / opt.ki;
+        force_integral = std::clamp(force_integral + e2 * dt, -cap, cap);
+      }
+      const double f2 = f2_des + opt.kp * e2 + opt.ki * force_integral;
       const double f3 = thumbs.empty() ? 0.0 : 5 * opt.kp * (x3_des - x3);
       for (int i : thumbs) F[i] = (f2 - f3) / thumbs.size();
       for (int i : others) {

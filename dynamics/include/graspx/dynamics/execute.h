@@ -34,6 +34,7 @@ struct DynamicOptions {
   double ramp_time = 1.0;        ///< desired grasp force ramp after the first contact (s)
   double desired_force = 5.0;    ///< final desired grasp force f2_des (N), > 0
   double kp = 2.0;               ///< gain of D = diag(0, kp, 5 kp, kp) (N/N and N/rad)
+  double ki = 4.0;   ///< integral gain on the grasp-force error (1/s); 0 = the seed's pure P
   double kd = 0.004;             ///< joint damping of the grasp controller (N m s/rad)
   double kv = 0.05;              ///< velocity-controller gain before contact (N m s/rad)
   double fade_time = 0.05;       ///< velocity controller switched off over this time (s)

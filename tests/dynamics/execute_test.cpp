@@ -1,0 +1,258 @@
+// Tests of the dynamic grasp execution (Bullet world + seed controller).
+#include "graspx/dynamics/execute.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "graspx/hands/kinematics.h"
+#include "graspx/hands/library.h"
+#include "graspx/objects/library.h"
+#include "graspx/planner/grasp_simulator.h"
+
+namespace graspx::dynamics {
+namespace {
+
+struct Fixture {
+  objects::Object object = objects::LoadObject("rice_box");
+  const hands::HandModel& hand = hands::BuiltinHand("barrett");
+  planner::GraspSimulator sim{object, hand};
+  Eigen::Isometry3d Pregrasp(const std::string& grasp, double theta, double phi, double psi) {
+    planner::Approach a;
+    a.theta = theta;
+    a.phi = phi;
+    a.psi = psi;
+    return sim.PregraspPose(hand.FindGraspType(grasp), a);
+  }
+};
+
+Fixture& F() {
+  static Fixture f;
+  return f;
+}
+
+// The side wrap of the rice box, run once and shared by several tests.
+struct WrapRun {
+  DynamicOutcome out;
+  GraspLog log;
+};
+const WrapRun& RiceWrap() {
+  static const WrapRun run = [] {
+    WrapRun r;
+    const auto& g = F().hand.FindGraspType("wrap");
+    r.out = ExecuteGrasp(F().object, F().hand, g, F().Pregrasp("wrap", M_PI / 2, 0, 0), 0.0, {},
+                         &r.log);
+    return r;
+  }();
+  return run;
+}
+
+TEST(ExecuteGrasp, RiceBoxWrapReachesFiveNewtonsSteadily) {
+  const WrapRun& r = RiceWrap();
+  EXPECT_EQ(r.out.status, planner::GraspStatus::kForceClosure);
+  EXPECT_TRUE(r.out.force_closure);
+  EXPECT_GT(r.out.epsilon_l1, 0.0);
+  EXPECT_NEAR(r.out.final_grasp_force, 5.0, 0.5);
+  // Steady: every logged value of the last 0.5 s within 10 % of 5 N.
+  ASSERT_FALSE(r.log.rows.empty());
+  const double t_end = r.log.rows.back().t;
+  int n = 0;
+  for (const auto& row : r.log.rows) {
+    if (row.t < t_end - 0.5) continue;
+    ++n;
+    EXPECT_NEAR(row.grasp_force, 5.0, 0.5) << "t = " << row.t;
+    EXPECT_DOUBLE_EQ(row.grasp_force_des, 5.0);
+  }
+  EXPECT_GT(n, 400);
+  // The grasp force is half the sum of the three tactile forces (T^-T F).
+  const auto& last = r.log.rows.back();
+  ASSERT_EQ(last.tactile.size(), 3);
+  EXPECT_NEAR(last.grasp_force, 0.5 * last.tactile.sum(), 1e-9);
+  // Balanced: the thumb pushes twice as hard as each of the two fingers.
+  EXPECT_NEAR(last.tactile(2), last.tactile(0) + last.tactile(1), 1.0);
+  EXPECT_NEAR(r.out.sim_time, r.out.steps * 1e-3, 1e-9);
+  EXPECT_GT(r.out.sim_time, 3.0);
+}
+
+TEST(ExecuteGrasp, StabilityVariableX4DecaysTowardsZero) {
+  const WrapRun& r = RiceWrap();
+  double peak = 0.0;
+  for (const auto& row : r.log.rows) peak = std::max(peak, std::abs(row.x4));
+  const double final_x4 = std::abs(r.log.rows.back().x4);
+  EXPECT_GT(peak, 0.05);  // the fingers did close unevenly at first
+  EXPECT_LT(final_x4, 0.05 * peak);
+  // x4 = q2 - q3 (the DOF values of fingers 1 and 2: their proximal joints).
+  const int j1 = F().hand.FindJoint("f1_prox"), j2 = F().hand.FindJoint("f2_prox");
+  const auto& last = r.log.rows.back();
+  EXPECT_NEAR(last.x4, last.joints(j1) - last.joints(j2), 1e-9);
+}
+
+TEST(ExecuteGrasp, NoSinkingIntoTableOrFingers) {
+  const WrapRun& r = RiceWrap();
+  EXPECT_LT(r.out.max_penetration, 0.002);
+  // The box still stands on the table (its COM did not drop).
+  EXPECT_LT(r.out.object_displacement, 0.1);
+}
+
+TEST(ExecuteGrasp, CouplingsAndJointAnglesMatchTheKinematicModel) {
+  // Two-finger thumb preshape (fingers pre-curled 0.4 rad): during the
+  // approach the measured joint angles equal the kinematic JointPositions.
+  const auto& g = F().hand.FindGraspType("two_finger_thumb");
+  GraspLog log;
+  DynamicOptions opt;
+  opt.close_time = 1.0;
+  opt.settle_time = 0.0;
+  const DynamicOutcome out = ExecuteGrasp(F().object, F().hand, g,
+                                          F().Pregrasp("two_finger_thumb", 0, 0, M_PI / 2), 0.01,
+                                          opt, &log);
+  ASSERT_FALSE(log.rows.empty());
+  const Eigen::VectorXd q0 = hands::JointPositions(F().hand, g.preshape);
+  EXPECT_EQ(log.rows.front().phase, 0);
+  for (int j = 0; j < F().hand.num_joints(); ++j)
+    EXPECT_NEAR(log.rows.front().joints(j), q0(j), 2e-3) << F().hand.joint(j).name;
+  // Fixed relation q_dist = q_prox / 3 throughout the closing (no breakaway
+  // at these torques).
+  for (const auto& row : log.rows) {
+    if (row.phase != 1) continue;
+    for (const char* f : {"f1", "f2", "f3"}) {
+      const double qp = row.joints(F().hand.FindJoint(std::string(f) + "_prox"));
+      const double qd = row.joints(F().hand.FindJoint(std::string(f) + "_dist"));
+      ASSERT_NEAR(qd, qp / 3.0, 0.02) << f << " at t = " << row.t;
+    }
+  }
+  // Joint limits hold.
+  for (int j = 0; j < F().hand.num_joints(); ++j) {
+    EXPECT_GE(out.joints(j), F().hand.joint(j).lower - 0.02);
+    EXPECT_LE(out.joints(j), F().hand.joint(j).upper + 0.02);
+  }
+}
+
+TEST(ExecuteGrasp, MissingTheObjectGivesNoForceClosure) {
+  const auto& g = F().hand.FindGraspType("wrap");
+  Eigen::Isometry3d X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
+  X.translation().y() += 0.3;  // the object is 30 cm away from where it was believed
+  DynamicOptions opt;
+  opt.close_time = 1.5;
+  const DynamicOutcome out = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  EXPECT_FALSE(out.force_closure);
+  EXPECT_EQ(out.status, planner::GraspStatus::kNoContact);
+  EXPECT_TRUE(out.contacts.empty());
+  EXPECT_LT(out.object_displacement, 1e-3);
+}
+
+TEST(ExecuteGrasp, Deterministic) {
+  const auto& g = F().hand.FindGraspType("wrap");
+  DynamicOptions opt;
+  opt.close_time = 1.0;
+  const auto X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
+  const DynamicOutcome a = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  const DynamicOutcome b = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.joints, b.joints);
+  EXPECT_EQ(a.final_grasp_force, b.final_grasp_force);
+  EXPECT_EQ(a.contacts.size(), b.contacts.size());
+  EXPECT_TRUE(a.X_OH.isApprox(b.X_OH, 0.0));
+}
+
+TEST(ExecuteGrasp, ContactsAreInTheObjectFrameWithNormalsIntoTheObject) {
+  const WrapRun& r = RiceWrap();
+  ASSERT_GE(r.out.contacts.size(), 3u);
+  for (const auto& c : r.out.contacts) {
+    // On the box surface (0.06 x 0.12 x 0.19, footprint centred at O).
+    const Eigen::Vector3d p = c.contact.p_OC;
+    const Eigen::Vector3d h(0.03, 0.06, 0.095);
+    const Eigen::Vector3d d = (p - Eigen::Vector3d(0, 0, 0.095)).cwiseAbs();
+    EXPECT_LT((d - h).maxCoeff(), 3e-3);
+    EXPECT_GT((d - h).maxCoeff(), -3e-3) << "not on the surface";
+    // Normal into the object: pointing from the contact towards the inside.
+    EXPECT_LT(c.contact.n_OC.dot(p - Eigen::Vector3d(0, 0, 0.095)), 0.0);
+    EXPECT_GT(c.contact.mu, 0.0);
+  }
+  // Recomputing the quality from the contacts gives the outcome's epsilon.
+  std::vector<planner::Contact> cs;
+  for (const auto& c : r.out.contacts) cs.push_back(c.contact);
+  planner::WrenchSpaceParams wp;
+  wp.p_OCenter = F().object.mass_properties().p_OScm;
+  wp.torque_scale = F().object.max_radius();
+  const auto q = planner::EvaluateGrasp(cs, wp);
+  EXPECT_NEAR(q.epsilon_l1, r.out.epsilon_l1, 1e-9);
+}
+
+TEST(ExecuteGrasp, UnreachableFromBelowAndBadInput) {
+  const auto& g = F().hand.FindGraspType("wrap");
+  const auto below = F().Pregrasp("wrap", M_PI, 0, 0);
+  EXPECT_EQ(ExecuteGrasp(F().object, F().hand, g, below, 0.0).status,
+            planner::GraspStatus::kUnreachable);
+  const auto X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
+  EXPECT_THROW(ExecuteGrasp(F().object, F().hand, g, X, -0.01), std::invalid_argument);
+  Eigen::Isometry3d bad = X;
+  bad.translation().x() = std::nan("");
+  EXPECT_THROW(ExecuteGrasp(F().object, F().hand, g, bad, 0.0), std::invalid_argument);
+  DynamicOptions opt;
+  opt.step = 0.0;
+  EXPECT_THROW(ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt), std::invalid_argument);
+  opt = {};
+  opt.desired_force = -1;
+  EXPECT_THROW(ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt), std::invalid_argument);
+  const auto& robonaut_grasp = hands::BuiltinHand("robonaut").FindGraspType("wrap");
+  EXPECT_THROW(ExecuteGrasp(F().object, F().hand, robonaut_grasp, X, 0.0), std::invalid_argument);
+}
+
+TEST(ExecuteGrasp, LiftTestHoldsTheBoxOnlyWithEnoughGraspForce) {
+  // The 1 kg box weighs 9.81 N. The thumb presses with f2 and the two
+  // fingers with f2 / 2 each, so friction can carry at most mu * 2 f2:
+  // with 2 N it must slip whatever mu (<= 1.2), with 15 N it holds.
+  const auto& g = F().hand.FindGraspType("wrap");
+  DynamicOptions opt;
+  opt.lift_test = true;
+  opt.desired_force = 15.0;
+  const auto X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
+  const DynamicOutcome strong = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  EXPECT_TRUE(strong.force_closure);
+  EXPECT_TRUE(strong.lifted);
+  EXPECT_NEAR(strong.final_grasp_force, 15.0, 1.5);
+  opt.desired_force = 2.0;
+  const DynamicOutcome weak = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  EXPECT_FALSE(weak.lifted);
+  // Without the lift test, nothing is lifted.
+  EXPECT_FALSE(RiceWrap().out.lifted);
+}
+
+TEST(ExecuteGrasp, LogCsvHasTheSeedFigure12Columns) {
+  const WrapRun& r = RiceWrap();
+  const std::string path = ::testing::TempDir() + "/graspx_dyn_log.csv";
+  r.log.WriteCsv(path);
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[4096];
+  ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
+  const std::string header(line);
+  for (const char* col : {"t,", "grasp_force,", "x2,", "x3,", "x4,", "q_f1_prox,", "q_f3_dist,",
+                          "tau_f1,", "force_f1_pad"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  int lines = 0;
+  while (std::fgets(line, sizeof line, f)) ++lines;
+  std::fclose(f);
+  EXPECT_EQ(lines, static_cast<int>(r.log.rows.size()));
+  EXPECT_THROW(r.log.WriteCsv("/nonexistent-dir/x.csv"), std::invalid_argument);
+}
+
+TEST(ExecuteGrasp, RobonautWrapRuns) {
+  const auto& hand = hands::BuiltinHand("robonaut");
+  const objects::Object bottle = objects::LoadObject("bottle");
+  planner::GraspSimulator sim(bottle, hand);
+  const auto& g = hand.FindGraspType("wrap");
+  planner::Approach a;
+  a.theta = M_PI / 2;
+  GraspLog log;
+  DynamicOptions opt;
+  opt.close_time = 1.5;
+  const DynamicOutcome out = ExecuteGrasp(bottle, hand, g, sim.PregraspPose(g, a), 0.0, opt, &log);
+  EXPECT_EQ(log.sensor_names.size(), 4u);  // the four closing fingers (thumb and palm pad do not close)
+  EXPECT_LT(out.max_penetration, 0.002);
+  EXPECT_GT(out.sim_time, 1.5);
+}
+
+}  // namespace
+}  // namespace graspx::dynamics
