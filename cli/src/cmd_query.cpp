@@ -302,6 +302,7 @@ Runner SetupQuery(CLI::App& app) {
     if (!(opt->clearance > 0) || opt->clearance > 0.1) {
       throw std::invalid_argument("--clearance must be in (0, 0.1] m");
     }
+    if (!opt->human.empty()) hands::CanonicalHumanGrasp(opt->human);  // names a bad value
     const SceneFile sf = SceneParser(opt->scene).Parse();
     const planner::Scene& scene = sf.scene;
     const planner::SceneObject& target = scene.objects[scene.target];
