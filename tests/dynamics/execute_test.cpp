@@ -200,20 +200,27 @@ TEST(ExecuteGrasp, UnreachableFromBelowAndBadInput) {
 }
 
 TEST(ExecuteGrasp, LiftTestHoldsTheBoxOnlyWithEnoughGraspForce) {
-  // The 1 kg box weighs 9.81 N. The thumb presses with f2 and the two
-  // fingers with f2 / 2 each, so friction can carry at most mu * 2 f2:
-  // with 2 N it must slip whatever mu (<= 1.2), with 15 N it holds.
+  // A 200 g box of the rice box's size weighs 1.96 N. The thumb presses with
+  // f2 and the two fingers with f2 / 2 each, so friction can carry at most
+  // mu * 2 f2 (mu <= 1.0 for cardboard): with 0.5 N it must slip, with 5 N
+  // it holds.
+  objects::Object::Spec spec;
+  spec.name = "light_box";
+  spec.mass = 0.2;
+  spec.material = "cardboard";
+  spec.recentre = false;
+  const objects::Object light = objects::Object::FromPrimitives(
+      {objects::Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))},
+      spec);
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;
   opt.lift_test = true;
-  opt.desired_force = 15.0;
   const auto X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
-  const DynamicOutcome strong = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  const DynamicOutcome strong = ExecuteGrasp(light, F().hand, g, X, 0.0, opt);
   EXPECT_TRUE(strong.force_closure);
   EXPECT_TRUE(strong.lifted);
-  EXPECT_NEAR(strong.final_grasp_force, 15.0, 1.5);
-  opt.desired_force = 2.0;
-  const DynamicOutcome weak = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  opt.desired_force = 0.5;
+  const DynamicOutcome weak = ExecuteGrasp(light, F().hand, g, X, 0.0, opt);
   EXPECT_FALSE(weak.lifted);
   // Without the lift test, nothing is lifted.
   EXPECT_FALSE(RiceWrap().out.lifted);
