@@ -304,6 +304,15 @@ Runner SetupRobustness(CLI::App& app) {
         throw std::invalid_argument(flag + " '" + path + "' is a directory");
       }
     }
+    if (opt->max_rotation / opt->rotation_step > 100000) {
+      throw std::invalid_argument("--rotation-step " + Num(opt->rotation_step) +
+                                  ": more than 100000 steps to --max-rotation");
+    }
+    if (static_cast<double>(opt->trials) * errors.size() > 1e7) {
+      throw std::invalid_argument("--trials " + std::to_string(opt->trials) + " x " +
+                                  std::to_string(errors.size()) +
+                                  " error levels: more than 10 million trials");
+    }
     if (!std::filesystem::exists(opt->db)) {
       throw std::invalid_argument("--db '" + opt->db + "': no such file");
     }

@@ -16,6 +16,7 @@ namespace graspx::planner {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxRotationSteps = 100000;
 
 /// Calls fn(i) for i in [0, n) on `threads` threads (work stealing by an
 /// atomic counter). Each index is written by exactly one call, so the results
@@ -67,6 +68,11 @@ void CheckRotationRange(double step, double max_rotation) {
   if (!(step > 0) || !(step <= max_rotation)) {
     throw std::invalid_argument("rotation step " + std::to_string(step) +
                                 " rad: must be in (0, maximum rotation]");
+  }
+  if (max_rotation / step > kMaxRotationSteps) {
+    throw std::invalid_argument("rotation step " + std::to_string(step) + " rad: more than " +
+                                std::to_string(kMaxRotationSteps) + " steps to " +
+                                std::to_string(max_rotation) + " rad");
   }
 }
 

@@ -94,12 +94,19 @@ TEST_F(RobustnessCli, LevelsZeroErrorReproducesAndLargeErrorFails) {
 TEST_F(RobustnessCli, DeterministicAcrossThreadsAndSeedsMatter) {
   const std::string base =
       "--object bottle --model primitive --hand barrett --grasp wrap --top 6 "
-      "--errors 0.01,0.02,0.03 --trials 24 --no-store";
+      "--errors 0.01,0.02,0.03,0.2 --trials 24 --rotations --rotation-step 0.05 --no-store";
   const json a = RunJson(base + " --threads 1");
   const json b = RunJson(base + " --threads 3");
   ASSERT_TRUE(a.is_object() && b.is_object());
   EXPECT_EQ(a["levels"], b["levels"]);
-  EXPECT_EQ(a["grasps"], b["grasps"]);
+  EXPECT_EQ(a["grasps"], b["grasps"]);  // rotation tolerances included
+  EXPECT_EQ(a["rotation_tolerance"], b["rotation_tolerance"]);
+  // The bottle is symmetric about its axis: any rotation is tolerated.
+  EXPECT_NEAR(a["rotation_tolerance"].get<double>(), M_PI, 1e-12);
+  // 20 cm off: no grasp holds.
+  EXPECT_EQ(a["levels"][3]["successes"], 0);
+  EXPECT_LE(a["levels"][3]["success_rate"].get<double>(),
+            a["levels"][2]["success_rate"].get<double>());
   const json c = RunJson(base + " --threads 2 --seed 1");
   EXPECT_EQ(a["levels"], c["levels"]);  // the default seed is 1
   // Another seed changes the drawn directions and so, in general, the
@@ -244,6 +251,23 @@ TEST_F(RobustnessCli, BadInputExitsTwoNamingTheValue) {
       // The Barrett hand has no stored orange grasps (only the Robonaut's).
       {"--db " + db_ + " --object orange --model primitive" + common, "no stored"},
       {"--db " + db_ + " --object rice_box --model primitive" + common + " --lift", "--lift"},
+      {"--db " + db_ + " --object rice_box --model primitive" + common +
+           " --rotations --rotation-step 1e-9",
+       "--rotation-step"},
+      {"--db " + db_ + " --object rice_box --model primitive" + common + " --max-rotation 4",
+       "--max-rotation"},
+      {"--db " + db_ +
+           " --object rice_box --model primitive --hand barrett --grasp wrap "
+           "--errors 0,1,2,3,4,5,6,7,8,9,10 --trials 1000000",
+       "10 million"},
+      {"--db " + db_ +
+           " --object rice_box --model primitive --hand barrett --grasp wrap "
+           "--errors 0,nan",
+       "--errors"},
+      {"--db " + db_ +
+           " --object rice_box --model primitive --hand barrett --grasp wrap "
+           "--errors 0,1e400",
+       "--errors"},
       {"--db " + db_ + " --object rice_box --model primitive" + common +
            " --rotations --rotation-step 0",
        "--rotation-step"},

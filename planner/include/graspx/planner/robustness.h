@@ -166,13 +166,16 @@ std::vector<double> DrawDirections(std::uint64_t seed, int n);
 /// @throws std::invalid_argument when grasps is empty, an error is negative
 ///   or not finite, errors is empty, trials < 1, threads < 1, or the rotation
 ///   step / maximum is out of range. Exceptions thrown by `execute` are
-///   rethrown (the first, in trial order).
+///   rethrown (the first, in trial order). The rotation step must be in
+///   (0, max_rotation] with at most 100000 steps to max_rotation, which must
+///   be in (0, pi].
 RobustnessReport EvaluateRobustness(const std::vector<RobustGrasp>& grasps,
                                     const GraspExecutor& execute, const RobustnessOptions& options);
 
 /// Only the rotation error tolerance of one grasp (sequential; see the file
 /// comment for the definition).
-/// @throws std::invalid_argument for a step or maximum out of range.
+/// @throws std::invalid_argument for a step or maximum out of range (as for
+///   EvaluateRobustness).
 RotationTolerance RotationErrorTolerance(int grasp, const RobustGrasp& tested,
                                          const GraspExecutor& execute, double step,
                                          double max_rotation);
