@@ -34,6 +34,7 @@
 #include "graspx/cli/common.h"
 #include "graspx/cli/experience.h"
 #include "graspx/database/experience_db.h"
+#include "graspx/dynamics/execute.h"
 #include "graspx/hands/library.h"
 #include "graspx/planner/grasp_simulator.h"
 #include "graspx/planner/materials.h"
@@ -59,6 +60,7 @@ struct BuildOptions {
   std::string metrics = "auto";
   bool json = false;
   bool quiet = false;
+  bool dynamic = false;
 };
 
 /// One object x hand x grasp type to sweep.
@@ -277,7 +279,7 @@ struct Totals {
 void RunJob(database::ExperienceDb& db, const objects::Object& object, const hands::HandModel& hand,
             const hands::GraspType& grasp, const planner::ApproachGrid& grid,
             const BuildOptions& opt, const MpiSession& mpi, Totals* totals) {
-  const std::string mode = "kinematic";
+  const std::string mode = opt.dynamic ? "dynamic" : "kinematic";
   planner::SimulationOptions so;
   so.contact_tolerance = opt.tolerance;
   so.cone_edges = opt.cone_edges;
@@ -360,10 +362,26 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
         if (i >= end) return;
         try {
           const auto g0 = std::chrono::steady_clock::now();
-          const planner::GraspOutcome out = sim.Simulate(grasp, todo[i]);
-          const double s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
-          records[i - begin] = ToRecord(out, todo[i], object, hand, grasp.name, mode, s);
+          if (opt.dynamic) {
+            // Executed dynamically from the approach's pre-grasp pose.
+            const Eigen::Isometry3d X_OH_start = sim.PregraspPose(grasp, todo[i]);
+            dynamics::DynamicOptions dopt;
+            dopt.cone_edges = opt.cone_edges;
+            const bool precision = grasp.kind == hands::GraspType::Kind::kPrecision;
+            dopt.metrics = precision ? so.precision_metrics : so.power_metrics;
+            const dynamics::DynamicOutcome dyn =
+                dynamics::ExecuteGrasp(object, hand, grasp, X_OH_start, todo[i].retract, dopt);
+            const double s =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+            records[i - begin] = ToRecord(dynamics::ToGraspOutcome(dyn, X_OH_start, dopt.metrics),
+                                          todo[i], object, hand, grasp.name, mode, s);
+            records[i - begin].extra_json = dynamics::DynamicExtraJson(dyn, dopt.lift_test);
+          } else {
+            const planner::GraspOutcome out = sim.Simulate(grasp, todo[i]);
+            const double s =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+            records[i - begin] = ToRecord(out, todo[i], object, hand, grasp.name, mode, s);
+          }
         } catch (...) {
           std::lock_guard<std::mutex> lock(failure_mutex);
           if (!failure) failure = std::current_exception();
@@ -413,6 +431,9 @@ Runner SetupBuild(CLI::App& app) {
                  "both, or epsilon_l1");
   app.add_flag("--quiet", opt->quiet, "no progress bar");
   app.add_flag("--json", opt->json, "print a JSON summary");
+  app.add_flag("--dynamic", opt->dynamic,
+               "execute every grasp dynamically (Bullet + tactile controller); rows get mode "
+               "'dynamic' beside the kinematic ones");
   return [opt]() {
     if (opt->threads < 0 || opt->threads > 1024)
       throw std::invalid_argument("--threads must be in 0..1024");

@@ -1,5 +1,7 @@
-// Command `simulate`: one kinematic grasp of an object by a hand from one
-// approach, with its contacts and quality; optionally exported as a mesh.
+// Command `simulate`: one grasp of an object by a hand from one approach,
+// kinematic (default) or dynamic (--dynamic: Bullet + the seed's tactile
+// controller, optional --log CSV), with its contacts and quality; optionally
+// exported as a mesh.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -11,6 +13,7 @@
 #include "graspx/cli/command.h"
 #include "graspx/cli/common.h"
 #include "graspx/cli/experience.h"
+#include "graspx/dynamics/execute.h"
 #include "graspx/hands/library.h"
 #include "graspx/planner/grasp_simulator.h"
 
@@ -29,6 +32,10 @@ struct SimulateOptions {
   double tolerance = 1e-4;
   int cone_edges = 8;
   bool json = false;
+  bool dynamic = false;
+  std::string log_path;
+  bool lift = false;
+  double force = 5.0;
 };
 
 Runner SetupSimulate(CLI::App& app) {
@@ -48,7 +55,19 @@ Runner SetupSimulate(CLI::App& app) {
   app.add_option("--export", opt->export_path,
                  "write hand, object and table at the final grasp as a mesh (.obj .ply .stl .glb)");
   app.add_flag("--json", opt->json, "print JSON");
+  app.add_flag("--dynamic", opt->dynamic,
+               "simulate dynamically (Bullet, tactile grasp controller) instead of kinematically");
+  app.add_option(
+      "--log", opt->log_path,
+      "with --dynamic: write the controller log (t, grasp_force, x2..x4, joints) as CSV");
+  app.add_flag("--lift", opt->lift, "with --dynamic: lift test (raise the hand 5 cm)");
+  app.add_option("--force", opt->force, "with --dynamic: desired grasp force (N), default 5");
   return [opt]() {
+    if (!opt->log_path.empty() && !opt->dynamic)
+      throw std::invalid_argument("--log needs --dynamic");
+    if (opt->lift && !opt->dynamic) throw std::invalid_argument("--lift needs --dynamic");
+    if (!(opt->force > 0) || !(opt->force <= 1000))
+      throw std::invalid_argument("--force must be in (0, 1000] N");
     const std::vector<double> a = ParseNumbers("--approach", opt->approach, 3, true);
     const std::vector<double> pose = ParseNumbers("--pose", opt->pose, 3);
     const objects::Object object = LoadObjectArg(opt->object, opt->model, opt->units);
@@ -75,7 +94,22 @@ Runner SetupSimulate(CLI::App& app) {
     so.cone_edges = opt->cone_edges;
     const planner::GraspSimulator sim(object, hand, so);
     const auto t0 = std::chrono::steady_clock::now();
-    const planner::GraspOutcome out = sim.Simulate(grasp, approach);
+    planner::GraspOutcome out;
+    dynamics::DynamicOutcome dyn;
+    dynamics::DynamicOptions dopt;
+    dopt.cone_edges = opt->cone_edges;
+    dopt.lift_test = opt->lift;
+    dopt.desired_force = opt->force;
+    if (opt->dynamic) {
+      const Eigen::Isometry3d X_OH_start = sim.PregraspPose(grasp, approach);
+      dynamics::GraspLog log;
+      dyn = dynamics::ExecuteGrasp(object, hand, grasp, X_OH_start, approach.retract, dopt,
+                                   opt->log_path.empty() ? nullptr : &log);
+      if (!opt->log_path.empty()) log.WriteCsv(opt->log_path);
+      out = dynamics::ToGraspOutcome(dyn, X_OH_start);
+    } else {
+      out = sim.Simulate(grasp, approach);
+    }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const Eigen::Isometry3d X_WO = PlanarPose(pose[0], pose[1], pose[2]);
@@ -95,8 +129,16 @@ Runner SetupSimulate(CLI::App& app) {
                        {"phi", approach.phi},
                        {"psi", approach.psi},
                        {"retract", approach.retract}};
-    doc["mode"] = "kinematic";
+    doc["mode"] = opt->dynamic ? "dynamic" : "kinematic";
     doc["wall_time"] = seconds;
+    if (opt->dynamic) {
+      doc["sim_time"] = dyn.sim_time;
+      doc["final_grasp_force"] = dyn.final_grasp_force;
+      doc["object_displacement"] = dyn.object_displacement;
+      doc["max_penetration"] = dyn.max_penetration;
+      if (opt->lift) doc["lifted"] = dyn.lifted;
+      if (!opt->log_path.empty()) doc["log"] = opt->log_path;
+    }
     if (opt->json) {
       PrintJson(doc);
     } else {
@@ -106,6 +148,13 @@ Runner SetupSimulate(CLI::App& app) {
       std::printf("  epsilon_l1 %.6g   volume_l1 %.6g   contacts %zu   %.2f ms\n",
                   out.quality.epsilon_l1, out.quality.volume_l1, out.contacts.size(),
                   seconds * 1e3);
+      if (opt->dynamic) {
+        std::printf(
+            "  dynamic: sim_time %.3f s   wall_time %.3f s   final_grasp_force %.3f N   "
+            "object_displacement %.4f m%s\n",
+            dyn.sim_time, seconds, dyn.final_grasp_force, dyn.object_displacement,
+            opt->lift ? (dyn.lifted ? "   lifted" : "   not lifted") : "");
+      }
       for (const auto& c : doc["contacts"]) {
         std::printf("  %-16s p_O = (%+.4f, %+.4f, %+.4f)  n_O = (%+.3f, %+.3f, %+.3f)  mu %.2f\n",
                     c["link"].get<std::string>().c_str(), c["position"][0].get<double>(),
@@ -118,7 +167,8 @@ Runner SetupSimulate(CLI::App& app) {
   };
 }
 
-GRASPX_REGISTER_COMMAND("simulate", "simulate one grasp (kinematic) and evaluate its quality",
+GRASPX_REGISTER_COMMAND("simulate",
+                        "simulate one grasp (kinematic, or --dynamic) and evaluate its quality",
                         SetupSimulate);
 
 }  // namespace

@@ -34,10 +34,10 @@ struct DynamicOptions {
   double ramp_time = 1.0;        ///< desired grasp force ramp after the first contact (s)
   double desired_force = 5.0;    ///< final desired grasp force f2_des (N), > 0
   double kp = 2.0;               ///< gain of D = diag(0, kp, 5 kp, kp) (N/N and N/rad)
-  double ki = 4.0;   ///< integral gain on the grasp-force error (1/s); 0 = the seed's pure P
-  double kd = 0.004;             ///< joint damping of the grasp controller (N m s/rad)
-  double kv = 0.05;              ///< velocity-controller gain before contact (N m s/rad)
-  double fade_time = 0.05;       ///< velocity controller switched off over this time (s)
+  double ki = 4.0;          ///< integral gain on the grasp-force error (1/s); 0 = the seed's pure P
+  double kd = 0.004;        ///< joint damping of the grasp controller (N m s/rad)
+  double kv = 0.05;         ///< velocity-controller gain before contact (N m s/rad)
+  double fade_time = 0.05;  ///< velocity controller switched off over this time (s)
   double contact_deceleration = 15.0;   ///< encoder contact detection threshold (rad/s^2)
   double tactile_time_constant = 0.01;  ///< first-order low-pass of the tactile sensors (s)
   bool lift_test = false;               ///< raise the hand by lift_height after the settle time
@@ -111,5 +111,18 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
                             const hands::GraspType& grasp, const Eigen::Isometry3d& X_OH_start,
                             double retract, const DynamicOptions& options = {},
                             GraspLog* log = nullptr);
+
+/// The dynamic outcome in the planner's form (status, quality with
+/// has_epsilon/has_volume per `metrics`, contacts, joints, dofs, X_OH), so
+/// that code written for kinematic outcomes (JSON, database records) can
+/// use it. X_OH_pregrasp is the start pose.
+planner::GraspOutcome ToGraspOutcome(const DynamicOutcome& outcome,
+                                     const Eigen::Isometry3d& X_OH_start,
+                                     planner::Metrics metrics = planner::Metrics::kBoth);
+
+/// The dynamic-only fields as a JSON object text (for a record's
+/// extra_json): final_grasp_force, object_displacement, max_penetration,
+/// lifted (or null when the lift test was not run), sim_time, wall_time.
+std::string DynamicExtraJson(const DynamicOutcome& outcome, bool lift_test);
 
 }  // namespace graspx::dynamics
