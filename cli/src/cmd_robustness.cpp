@@ -54,6 +54,7 @@ struct RobustnessArgs {
   bool no_store = false;
   bool dynamic = false;
   bool lift = false;
+  bool details = false;
   bool json = false;
 };
 
@@ -265,6 +266,8 @@ Runner SetupRobustness(CLI::App& app) {
                "with --dynamic: success also needs the object to rise with the lifted hand");
   app.add_flag("--no-store", opt->no_store,
                "do not store each tested grasp's success rate in the database's robustness column");
+  app.add_flag("--details", opt->details,
+               "JSON: also list every trial (level, grasp rank, direction, offset, status)");
   app.add_flag("--json", opt->json, "print JSON");
   return [opt]() -> int {
     // --- Validate the arguments before any work. -------------------------
@@ -434,9 +437,30 @@ Runner SetupRobustness(CLI::App& app) {
       levels.push_back({{"error", l.error},
                         {"trials", l.trials},
                         {"successes", l.successes},
-                        {"success_rate", l.success_rate}});
+                        {"success_rate", l.success_rate},
+                        {"statuses", json::object()}});
+    }
+    // How the trials of each level ended (force_closure, table_collision, ...).
+    for (const auto& t : report.trials) {
+      json& counts = levels[t.level]["statuses"];
+      counts[t.result.status] = counts.value(t.result.status, 0) + 1;
     }
     doc["levels"] = levels;
+    if (opt->details) {
+      json trials = json::array();
+      for (const auto& t : report.trials) {
+        trials.push_back({{"level", t.level},
+                          {"error", errors[t.level]},
+                          {"trial", t.trial},
+                          {"rank", t.grasp},
+                          {"direction", t.direction},
+                          {"dx", t.error.dx},
+                          {"dy", t.error.dy},
+                          {"success", t.result.success},
+                          {"status", t.result.status}});
+      }
+      doc["trial_details"] = trials;
+    }
     json grasps = json::array();
     for (std::size_t g = 0; g < records.size(); ++g) {
       const auto& r = records[g];

@@ -4,6 +4,7 @@
 // robustness stored in the database, CSV/SVG files and bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -80,6 +81,28 @@ TEST_F(RobustnessCli, LevelsZeroErrorReproducesAndLargeErrorFails) {
   EXPECT_EQ(doc["levels"][0]["success_rate"].get<double>(), 1.0);  // same simulator
   EXPECT_EQ(doc["levels"][2]["success_rate"].get<double>(), 0.0);  // 20 cm off
   EXPECT_FALSE(doc.contains("rotation_tolerance"));
+  EXPECT_FALSE(doc.contains("trial_details"));
+  for (const auto& l : doc["levels"]) {
+    int sum = 0;
+    for (const auto& [status, n] : l["statuses"].items()) sum += n.get<int>();
+    EXPECT_EQ(sum, 10);
+    EXPECT_EQ(l["statuses"].value("force_closure", 0), l["successes"].get<int>());
+  }
+  // --details lists every trial: round-robin ranks, offsets of the level's
+  // length in the same direction at every level.
+  const json det = RunJson(
+      "--object rice_box --model primitive --hand barrett --grasp wrap --top 5 "
+      "--errors 0,0.01,0.2 --trials 10 --no-store --details");
+  ASSERT_EQ(det["trial_details"].size(), 30u);
+  EXPECT_EQ(det["levels"], doc["levels"]);
+  for (const auto& t : det["trial_details"]) {
+    const int k = doc["tested_grasps"].get<int>();
+    EXPECT_EQ(t["rank"].get<int>(), t["trial"].get<int>() % k);
+    EXPECT_NEAR(std::hypot(t["dx"].get<double>(), t["dy"].get<double>()), t["error"].get<double>(),
+                1e-12);
+    const json& same = det["trial_details"][t["trial"].get<int>()];  // level 0
+    EXPECT_EQ(t["direction"], same["direction"]);
+  }
   // Per-grasp details: trials round-robin, ranked best first.
   int total = 0;
   double prev = 1e300;
