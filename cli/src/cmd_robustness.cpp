@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -93,7 +95,8 @@ void WriteFileAtomically(const std::string& flag, const std::filesystem::path& p
   if (std::filesystem::is_directory(path)) {
     throw std::invalid_argument(flag + " '" + path.string() + "' is a directory");
   }
-  const std::filesystem::path tmp = dir / (".graspx_tmp_" + path.filename().string());
+  const std::filesystem::path tmp =
+      dir / (".graspx_tmp_" + std::to_string(::getpid()) + "_" + path.filename().string());
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw std::invalid_argument(flag + " '" + path.string() + "': cannot write");
@@ -332,7 +335,12 @@ Runner SetupRobustness(CLI::App& app) {
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
     // --- Load the grasps. ---------------------------------------------------
-    const bool store = !opt->no_store;
+    bool store = !opt->no_store;
+    if (store && ::access(opt->db.c_str(), W_OK) != 0) {
+      Warn("--db '" + opt->db +
+           "' is not writable: the grasps' robustness is not stored (--no-store silences this)");
+      store = false;
+    }
     database::ExperienceDb db = database::ExperienceDb::Open(
         opt->db, store ? database::OpenMode::kReadWrite : database::OpenMode::kReadOnly);
     database::GraspFilter filter;

@@ -3,6 +3,7 @@
 // rotation tolerance of a symmetric object, plan-on-primitive/execute-on-full,
 // robustness stored in the database, CSV/SVG files and bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -217,6 +218,20 @@ TEST_F(RobustnessCli, StoresRobustnessWritesCsvAndSvg) {
     EXPECT_EQ(e.path().filename().string().find(".graspx_tmp"), std::string::npos);
   }
   EXPECT_GE(files, 3);
+  // A write-protected database: the sweep runs, nothing is stored, a warning.
+  std::filesystem::permissions(db, std::filesystem::perms::owner_read |
+                                       std::filesystem::perms::group_read |
+                                       std::filesystem::perms::others_read);
+  if (::access(db.c_str(), W_OK) != 0) {  // (root can write anyway)
+    const auto ro = RunGraspx("robustness --db " + db +
+                              " --object rice_box --model primitive --hand barrett --grasp wrap "
+                              "--top 2 --errors 0 --trials 2 --json");
+    ASSERT_EQ(ro.exit_code, 0) << ro.err;
+    EXPECT_EQ(json::parse(ro.out)["stored"], 0);
+    EXPECT_NE(ro.err.find("not writable"), std::string::npos);
+  }
+  std::filesystem::permissions(db, std::filesystem::perms::owner_write,
+                               std::filesystem::perm_options::add);
   // The human-readable table.
   const auto h = RunGraspx("robustness --db " + db +
                            " --object rice_box --model primitive --hand barrett --grasp wrap "
