@@ -5,11 +5,11 @@
 // around the target, a box obstacle and a robot reach.
 //
 //  - BM_QuerySearch: what `graspx query --top 5` does after parsing the
-//    scene: one indexed SELECT of the force-closure rows, best first, then
-//    SelectApplicable (top 5). BM_SceneCheckerSetup times the SceneChecker's
-//    construction (obstacle geometry, mesh trees). Scene file parsing and
-//    object loading are not included (see docs/query.md for the end-to-end
-//    command time).
+//    scene: one indexed SELECT of the force-closure rows, best first
+//    (ForEachGraspSummary), each row tested as it is read until 5 are
+//    applicable (plus the two COUNTs the command reports). BM_SceneCheckerSetup times the
+//    SceneChecker's construction (obstacle geometry, mesh trees). Scene file parsing and object
+//    loading are not included (see docs/query.md for the end-to-end command time).
 //  - BM_QueryScreenAll: as BM_QuerySearch but every candidate is tested
 //    (`--all`, exact rejection counts).
 // Target (issue #5): a query over >= 10,000 grasps with four other objects
@@ -130,16 +130,24 @@ void Search(benchmark::State& state, bool screen_all) {
     f.mode = "kinematic";
     f.force_closure_only = true;
     f.order_by = "volume_l1";
-    std::vector<planner::RankedGrasp> ranked;
-    db.ForEachGrasp(f, [&](const database::GraspRecord& r) {
+    // As `graspx query`: the two counts, then the stream, tested as read.
+    database::GraspFilter all_rows = f;
+    all_rows.force_closure_only = false;
+    g_sink = db.CountGrasps(all_rows);
+    candidates = db.CountGrasps(f);
+    planner::ApplicableSelector selector(5, screen_all);
+    int index = 0;
+    db.ForEachGraspSummary(f, [&](const database::GraspSummary& r) {
       planner::StoredGrasp g{r.X_OH_pregrasp, r.X_OH, r.retract, q_pre, q_pre};
-      for (const auto& [name, value] : r.joints) g.q_final(hand.FindJoint(name)) = value;
-      ranked.push_back({&checker, std::move(g)});
+      for (const auto& [name, value] : database::ParseJointsJson(r.joints_json)) {
+        g.q_final(hand.FindJoint(name)) = value;
+      }
+      selector.Offer(checker, g, index++);
+      return !selector.done();
     });
-    const planner::Selection sel = planner::SelectApplicable(ranked, 5, screen_all);
+    const planner::Selection& sel = selector.selection();
     considered = sel.considered;
     chosen = static_cast<long long>(sel.chosen.size());
-    candidates = static_cast<long long>(ranked.size());
     g_sink = considered;
   }
   state.counters["stored"] = static_cast<double>(db.CountGrasps());

@@ -217,17 +217,17 @@ struct Search {
   const hands::GraspType* grasp = nullptr;
   long long stored = 0;  // rows of the target for this hand x grasp (any status)
   long long force_closure = 0;
+  Eigen::VectorXd q_preshape;  // joint positions of the grasp type's preshape
 };
 
 /// A loaded candidate with what the output needs.
 struct Candidate {
   int search = -1;
-  database::GraspRecord record;
+  database::GraspSummary record;
   double metric = 0.0;  // NaN (NULL) ranks last
-  planner::StoredGrasp grasp;
 };
 
-double MetricValue(const database::GraspRecord& r, const std::string& metric) {
+double MetricValue(const database::GraspSummary& r, const std::string& metric) {
   return metric == "volume_l1" ? r.volume_l1 : r.epsilon_l1;
 }
 
@@ -362,7 +362,8 @@ Runner SetupQuery(CLI::App& app) {
         f.hand = hand.name();
         f.grasp = g->name;
         f.mode = opt->mode;
-        Search s{&hand, g, db.CountGrasps(f), 0};
+        Search s{&hand, g, db.CountGrasps(f), 0,
+                 hands::JointPositions(hand, hands::ClampDofs(hand, g->preshape))};
         if (s.stored == 0 && !sf.hand) continue;  // autonomous search: only stored pairs
         f.force_closure_only = true;
         s.force_closure = s.stored > 0 ? db.CountGrasps(f) : 0;
@@ -380,50 +381,6 @@ Runner SetupQuery(CLI::App& app) {
                    : "epsilon_l1";
     }
 
-    // Candidates: one indexed SELECT per hand x grasp type, then one ranking.
-    std::vector<Candidate> candidates;
-    long long stored = 0, not_force_closure = 0, no_robustness = 0;
-    for (std::size_t si = 0; si < searches.size(); ++si) {
-      const Search& s = searches[si];
-      stored += s.stored;
-      not_force_closure += s.stored - s.force_closure;
-      if (s.force_closure == 0) continue;
-      database::GraspFilter f;
-      f.object = db_object;
-      f.model = model;
-      f.hand = s.hand->name();
-      f.grasp = s.grasp->name;
-      f.mode = opt->mode;
-      f.force_closure_only = true;
-      f.order_by = metric;
-      const Eigen::VectorXd q_pre =
-          hands::JointPositions(*s.hand, hands::ClampDofs(*s.hand, s.grasp->preshape));
-      db.ForEachGrasp(f, [&](const database::GraspRecord& r) {
-        Candidate c;
-        c.search = static_cast<int>(si);
-        c.metric = MetricValue(r, metric);
-        c.grasp.X_OH = r.X_OH;
-        c.grasp.X_OH_pregrasp = r.X_OH_pregrasp;
-        c.grasp.retract = r.retract;
-        c.grasp.q_preshape = q_pre;
-        c.grasp.q_final = q_pre;
-        for (const auto& [name, value] : r.joints) {
-          const int j = s.hand->FindJoint(name);
-          if (j >= 0 && std::isfinite(value)) c.grasp.q_final(j) = value;
-        }
-        if (!r.robustness) ++no_robustness;
-        c.record = r;
-        candidates.push_back(std::move(c));
-      });
-    }
-    const bool robust = opt->rank == "robust";
-    if (robust && no_robustness > 0) {
-      Warn(std::to_string(no_robustness) + " of " + std::to_string(candidates.size()) +
-           " candidate grasps have no stored robustness (run graspx robustness); they rank last");
-    }
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [&](const Candidate& a, const Candidate& b) { return Better(a, b, robust); });
-
     std::vector<std::unique_ptr<planner::SceneChecker>> checkers;
     planner::SweepOptions so;
     so.clearance = opt->clearance;
@@ -436,10 +393,78 @@ Runner SetupQuery(CLI::App& app) {
       }
       return checkers.front().get();
     };
-    std::vector<planner::RankedGrasp> ranked;
-    ranked.reserve(candidates.size());
-    for (const auto& c : candidates) ranked.push_back({checker_of(searches[c.search]), c.grasp});
-    const planner::Selection sel = planner::SelectApplicable(ranked, opt->top, opt->all);
+
+    // Candidates: one indexed SELECT per hand x grasp type, best first.
+    // Joints are decoded only for the candidates tested.
+    std::vector<Candidate> candidates;
+    std::vector<Eigen::VectorXd> q_final;
+    long long stored = 0, not_force_closure = 0, n_candidates = 0, no_robustness = 0;
+    int streams = 0;
+    for (const Search& s : searches) {
+      stored += s.stored;
+      not_force_closure += s.stored - s.force_closure;
+      n_candidates += s.force_closure;
+      streams += s.force_closure > 0 ? 1 : 0;
+    }
+    const bool robust = opt->rank == "robust";
+    planner::ApplicableSelector selector(opt->top, opt->all);
+    auto offer = [&](int i) {
+      const Candidate& c = candidates[i];
+      const Search& s = searches[c.search];
+      planner::StoredGrasp g;
+      g.X_OH = c.record.X_OH;
+      g.X_OH_pregrasp = c.record.X_OH_pregrasp;
+      g.retract = c.record.retract;
+      g.q_preshape = s.q_preshape;
+      g.q_final = s.q_preshape;
+      for (const auto& [name, value] : database::ParseJointsJson(c.record.joints_json)) {
+        const int j = s.hand->FindJoint(name);
+        if (j >= 0 && std::isfinite(value)) g.q_final(j) = value;
+      }
+      if (static_cast<int>(q_final.size()) <= i) q_final.resize(i + 1);
+      q_final[i] = g.q_final;
+      selector.Offer(*checker_of(s), g, i);
+    };
+    // With one stream ranked by its metric the database's order is the
+    // ranking: rows are tested as they are read, and reading stops once
+    // --top applicable grasps are found. Otherwise all candidates are read
+    // and ranked first.
+    const bool stream = streams == 1 && !robust;
+    for (std::size_t si = 0; si < searches.size(); ++si) {
+      const Search& s = searches[si];
+      if (s.force_closure == 0) continue;
+      database::GraspFilter f;
+      f.object = db_object;
+      f.model = model;
+      f.hand = s.hand->name();
+      f.grasp = s.grasp->name;
+      f.mode = opt->mode;
+      f.force_closure_only = true;
+      f.order_by = metric;
+      db.ForEachGraspSummary(f, [&](const database::GraspSummary& r) {
+        Candidate c;
+        c.search = static_cast<int>(si);
+        c.metric = MetricValue(r, metric);
+        if (!r.robustness) ++no_robustness;
+        c.record = r;
+        candidates.push_back(std::move(c));
+        if (!stream) return true;
+        offer(static_cast<int>(candidates.size()) - 1);
+        return !selector.done();
+      });
+    }
+    if (!stream) {
+      if (robust && no_robustness > 0) {
+        Warn(std::to_string(no_robustness) + " of " + std::to_string(candidates.size()) +
+             " candidate grasps have no stored robustness (run graspx robustness); they rank "
+             "last");
+      }
+      std::stable_sort(
+          candidates.begin(), candidates.end(),
+          [&](const Candidate& a, const Candidate& b) { return Better(a, b, robust); });
+      for (int i = 0; i < static_cast<int>(candidates.size()) && !selector.done(); ++i) offer(i);
+    }
+    const planner::Selection& sel = selector.selection();
 
     // Output.
     if (stored == 0) {
@@ -475,7 +500,7 @@ Runner SetupQuery(CLI::App& app) {
       g["pregrasp_pose"] = PoseJson(X_WO * r.X_OH_pregrasp * X_HP);
       json joints = json::object();
       for (int j = 0; j < s.hand->num_joints(); ++j) {
-        joints[s.hand->joint(j).name] = c.grasp.q_final(j);
+        joints[s.hand->joint(j).name] = q_final[idx](j);
       }
       g["joints"] = joints;
       grasps.push_back(g);
@@ -511,9 +536,9 @@ Runner SetupQuery(CLI::App& app) {
     doc["rejected"] = rejected;
     doc["collisions_by_obstacle"] = by_obstacle;
     doc["stored"] = stored;
-    doc["candidates"] = static_cast<long long>(candidates.size());
+    doc["candidates"] = n_candidates;
     doc["considered"] = sel.considered;
-    doc["exhaustive"] = opt->all || sel.considered == static_cast<long long>(candidates.size());
+    doc["exhaustive"] = opt->all || sel.considered == n_candidates;
     doc["searched"] = searched;
     doc["target_pose"] = PoseJson(X_WO);
 
@@ -524,8 +549,8 @@ Runner SetupQuery(CLI::App& app) {
       for (const auto& b : scene.boxes) AppendMesh(&mesh, BoxMesh(b));
       if (!sel.chosen.empty()) {
         const Candidate& c = candidates[sel.chosen.front()];
-        AppendMesh(&mesh,
-                   HandMesh(*searches[c.search].hand, c.grasp.q_final, X_WO * c.record.X_OH));
+        AppendMesh(&mesh, HandMesh(*searches[c.search].hand, q_final[sel.chosen.front()],
+                                   X_WO * c.record.X_OH));
       } else {
         Warn("no applicable grasp: the exported scene has no hand");
       }
@@ -541,7 +566,7 @@ Runner SetupQuery(CLI::App& app) {
                 db_object.c_str(), model.c_str(), X_WO.translation().x(), X_WO.translation().y(),
                 metric.c_str(), opt->rank.c_str());
     std::printf("stored %lld, candidates (force closure) %lld, considered %lld%s\n", stored,
-                static_cast<long long>(candidates.size()), sel.considered,
+                n_candidates, sel.considered,
                 doc["exhaustive"].get<bool>() ? "" : " (stopped after --top)");
     std::printf("rejected: not_force_closure %lld, collision %lld, out_of_reach %lld\n",
                 not_force_closure, sel.collision, sel.out_of_reach);

@@ -768,6 +768,50 @@ void ExperienceDb::ForEachGrasp(const GraspFilter& filter,
   }
 }
 
+void ExperienceDb::ForEachGraspSummary(
+    const GraspFilter& filter, const std::function<bool(const GraspSummary&)>& visit) const {
+  std::vector<std::string> params;
+  const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/true);
+  Stmt s = impl_->PrepareOwned(
+      "SELECT object, model, hand, grasp, mode, i_theta, i_phi, i_psi, i_retract, theta, phi, "
+      "psi, retract, force_closure, epsilon_l1, volume_l1, robustness, px, py, pz, qw, qx, qy, "
+      "qz, pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz, joints FROM grasps" +
+      tail);
+  for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
+  GraspSummary g;
+  while (s.Step()) {
+    g.key.object = s.Text(0);
+    g.key.model = s.Text(1);
+    g.key.hand = s.Text(2);
+    g.key.grasp = s.Text(3);
+    g.key.mode = s.Text(4);
+    g.key.i_theta = s.Int(5);
+    g.key.i_phi = s.Int(6);
+    g.key.i_psi = s.Int(7);
+    g.key.i_retract = s.Int(8);
+    g.theta = s.Double(9);
+    g.phi = s.Double(10);
+    g.psi = s.Double(11);
+    g.retract = s.Double(12);
+    g.force_closure = s.Int(13) != 0;
+    g.epsilon_l1 = s.Double(14);
+    g.volume_l1 = s.Double(15);
+    g.robustness = s.OptDouble(16);
+    g.X_OH = PoseFromColumns(s, 17);
+    g.X_OH_pregrasp = PoseFromColumns(s, 24);
+    g.joints_json = s.Text(31);
+    if (!visit(g)) return;
+  }
+}
+
+std::vector<std::pair<std::string, double>> ParseJointsJson(const std::string& text) {
+  try {
+    return ParseJoints(text);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
+}
+
 std::vector<GraspRecord> ExperienceDb::LoadGrasps(const GraspFilter& filter) const {
   std::vector<GraspRecord> out;
   ForEachGrasp(filter, [&](const GraspRecord& r) { out.push_back(r); });

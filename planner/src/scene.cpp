@@ -358,37 +358,53 @@ SweepResult SceneChecker::Check(const StoredGrasp& g) const {
 }
 
 Selection SelectApplicable(const std::vector<RankedGrasp>& ranked, int top, bool screen_all) {
-  Selection sel;
-  for (std::size_t i = 0; i < ranked.size(); ++i) {
-    if (top >= 0 && static_cast<int>(sel.chosen.size()) >= top && !screen_all) break;
-    const RankedGrasp& r = ranked[i];
-    if (r.checker == nullptr) {
+  return SelectApplicable(
+      static_cast<int>(ranked.size()),
+      [&](int i, StoredGrasp* g) {
+        *g = ranked[i].grasp;
+        return ranked[i].checker;
+      },
+      top, screen_all);
+}
+
+SweepVerdict ApplicableSelector::Offer(const SceneChecker& checker, const StoredGrasp& grasp,
+                                       int index) {
+  if (sel_.collisions_by_obstacle.empty()) {
+    sel_.collisions_by_obstacle.assign(checker.num_obstacles(), 0);
+  }
+  const SweepResult res = checker.Check(grasp);
+  ++sel_.considered;
+  switch (res.verdict) {
+    case SweepVerdict::kApplicable:
+      if (top_ < 0 || static_cast<int>(sel_.chosen.size()) < top_) sel_.chosen.push_back(index);
+      break;
+    case SweepVerdict::kCollision:
+      ++sel_.collision;
+      if (res.obstacle >= 0 &&
+          res.obstacle < static_cast<int>(sel_.collisions_by_obstacle.size())) {
+        ++sel_.collisions_by_obstacle[res.obstacle];
+      }
+      break;
+    case SweepVerdict::kOutOfReach:
+      ++sel_.out_of_reach;
+      break;
+  }
+  return res.verdict;
+}
+
+Selection SelectApplicable(int count,
+                           const std::function<const SceneChecker*(int, StoredGrasp*)>& candidate,
+                           int top, bool screen_all) {
+  ApplicableSelector selector(top, screen_all);
+  StoredGrasp g;
+  for (int i = 0; i < count && !selector.done(); ++i) {
+    const SceneChecker* checker = candidate(i, &g);
+    if (checker == nullptr) {
       throw std::invalid_argument("candidate " + std::to_string(i) + " has no scene checker");
     }
-    if (sel.collisions_by_obstacle.empty()) {
-      sel.collisions_by_obstacle.assign(r.checker->num_obstacles(), 0);
-    }
-    const SweepResult res = r.checker->Check(r.grasp);
-    ++sel.considered;
-    switch (res.verdict) {
-      case SweepVerdict::kApplicable:
-        if (top < 0 || static_cast<int>(sel.chosen.size()) < top) {
-          sel.chosen.push_back(static_cast<int>(i));
-        }
-        break;
-      case SweepVerdict::kCollision:
-        ++sel.collision;
-        if (res.obstacle >= 0 &&
-            res.obstacle < static_cast<int>(sel.collisions_by_obstacle.size())) {
-          ++sel.collisions_by_obstacle[res.obstacle];
-        }
-        break;
-      case SweepVerdict::kOutOfReach:
-        ++sel.out_of_reach;
-        break;
-    }
+    selector.Offer(*checker, g, i);
   }
-  return sel;
+  return selector.selection();
 }
 
 }  // namespace graspx::planner

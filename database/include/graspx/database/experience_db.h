@@ -48,6 +48,11 @@ struct GraspFilter {
   bool with_contacts = false;  ///< also load each grasp's contacts
 };
 
+/// Parses the joints JSON text of GraspSummary::joints_json into (name,
+/// value) pairs in stored order (non-numbers become NaN).
+/// @throws std::invalid_argument when the text is not a JSON object.
+std::vector<std::pair<std::string, double>> ParseJointsJson(const std::string& text);
+
 class ExperienceDb {
  public:
   /// Opens (or in kReadWrite mode creates) the database at `path`.
@@ -107,6 +112,11 @@ class ExperienceDb {
   /// The database must not be modified from `visit`.
   void ForEachGrasp(const GraspFilter& filter,
                     const std::function<void(const GraspRecord&)>& visit) const;
+  /// Streams the retrieval fields of the grasps matching `filter` (one
+  /// indexed SELECT of the numeric columns; `with_contacts` is ignored) in
+  /// the filter's order, until `visit` returns false.
+  void ForEachGraspSummary(const GraspFilter& filter,
+                           const std::function<bool(const GraspSummary&)>& visit) const;
   std::optional<GraspRecord> FindGrasp(const GraspKey& key, bool with_contacts = true) const;
   /// Number of grasps matching `filter` (limit is honoured, order ignored).
   long long CountGrasps(const GraspFilter& filter = {}) const;

@@ -70,6 +70,22 @@ struct GraspRecord {
   std::string extra_json;
 };
 
+/// The retrieval fields of a stored grasp (what a query ranks and tests):
+/// no contacts, no extra JSON, and the joints left as the stored JSON text
+/// (parse them with ParseJointsJson only for the rows that need them).
+struct GraspSummary {
+  GraspKey key;
+  double theta = 0.0, phi = 0.0, psi = 0.0;  ///< approach (rad), as in GraspRecord
+  double retract = 0.0;                      ///< m
+  bool force_closure = false;
+  double epsilon_l1 = 0.0;  ///< NaN when NULL
+  double volume_l1 = 0.0;   ///< NaN when NULL
+  std::optional<double> robustness;
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();           ///< final hand base pose in O
+  Eigen::Isometry3d X_OH_pregrasp = Eigen::Isometry3d::Identity();  ///< approach start in O
+  std::string joints_json;  ///< the stored joints: a JSON object {name: value}
+};
+
 /// Metadata of one (object, model, hand, grasp, mode) build: table `builds`.
 struct BuildInfo {
   std::string object, model, hand, grasp, mode;

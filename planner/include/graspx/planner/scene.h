@@ -23,6 +23,7 @@
 /// (an approximation of the simulator's closing path, which moves each joint
 /// monotonically between the same end values). The table is not an
 /// obstacle: the database build already rejected grasps that touch it.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -160,6 +161,26 @@ struct Selection {
   std::vector<long long> collisions_by_obstacle;
 };
 
+/// Incremental form of SelectApplicable: offer candidates best first.
+class ApplicableSelector {
+ public:
+  /// `top` < 0: keep every applicable one; `screen_all`: keep testing after `top`.
+  ApplicableSelector(int top, bool screen_all) : top_(top), screen_all_(screen_all) {}
+  /// Tests candidate number `index` (the caller's numbering) with `checker`.
+  /// @returns the verdict. @throws as SceneChecker::Check.
+  SweepVerdict Offer(const SceneChecker& checker, const StoredGrasp& grasp, int index);
+  /// True when no further candidate needs testing.
+  bool done() const {
+    return top_ >= 0 && static_cast<int>(sel_.chosen.size()) >= top_ && !screen_all_;
+  }
+  const Selection& selection() const { return sel_; }
+
+ private:
+  int top_;
+  bool screen_all_;
+  Selection sel_;
+};
+
 /// Tests the candidates in order and keeps the first `top` applicable ones
 /// (`top` < 0: all). With `screen_all`, every candidate is tested (exact
 /// rejection counts over all of them) even after `top` were found; otherwise
@@ -167,5 +188,12 @@ struct Selection {
 /// @throws std::invalid_argument for a candidate without a checker, and as
 ///   SceneChecker::Check.
 Selection SelectApplicable(const std::vector<RankedGrasp>& ranked, int top, bool screen_all);
+
+/// As above, with the `count` candidates produced on demand, best first:
+/// `candidate(i, &grasp)` fills candidate i and returns the checker of its
+/// hand (so that only the tested candidates need their joints decoded).
+Selection SelectApplicable(int count,
+                           const std::function<const SceneChecker*(int, StoredGrasp*)>& candidate,
+                           int top, bool screen_all);
 
 }  // namespace graspx::planner
