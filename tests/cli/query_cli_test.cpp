@@ -157,6 +157,18 @@ TEST_F(QueryCli, ObjectsWithoutRowsAreObstacles) {
   scene["objects"].push_back({{"name", "mug"}, {"pose", {0.6, 0.13, 0.0}}});
   const json doc = json::parse(Query(scene, "--json --all").out);
   EXPECT_GT(doc["collisions_by_obstacle"]["objects[1] mug"].get<int>(), 0) << doc.dump();
+  // A mesh file (YCB mug) as the neighbour: the same kind of answer.
+  const auto mesh = graspx::test::SharedDataDir() / "objects/mug/025_mug_google_16k_textured.obj";
+  ASSERT_TRUE(std::filesystem::exists(mesh));
+  scene["objects"][1] = {{"file", mesh.string()}, {"name", "ycb_mug"}, {"pose", {0.6, 0.14, 0.0}}};
+  const json m = json::parse(Query(scene, "--json --all").out);
+  EXPECT_GT(m["collisions_by_obstacle"]["objects[1] ycb_mug"].get<int>(), 0) << m.dump();
+  EXPECT_EQ(m["rejected"]["collision"].get<int>() + static_cast<int>(m["grasps"].size()),
+            m["candidates"].get<int>());
+  // Far away, it blocks nothing.
+  scene["objects"][1]["pose"] = {1.6, 1.0, 0.0};
+  const json far = json::parse(Query(scene, "--json --all").out);
+  EXPECT_EQ(far["rejected"]["collision"], 0);
 }
 
 TEST_F(QueryCli, YawRotatesTheHandPoseAndKeepsTheGrasp) {
