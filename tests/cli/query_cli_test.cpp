@@ -161,7 +161,7 @@ TEST_F(QueryCli, ObjectsWithoutRowsAreObstacles) {
   const auto mesh = graspx::test::SharedDataDir() / "objects/mug/025_mug_google_16k_textured.obj";
   ASSERT_TRUE(std::filesystem::exists(mesh));
   scene["objects"][1] = {{"file", mesh.string()}, {"name", "ycb_mug"}, {"pose", {0.6, 0.14, 0.0}}};
-  const json m = json::parse(Query(scene, "--json --all").out);
+  const json m = json::parse(Query(scene, "--json --all --top 1000").out);
   EXPECT_GT(m["collisions_by_obstacle"]["objects[1] ycb_mug"].get<int>(), 0) << m.dump();
   EXPECT_EQ(m["rejected"]["collision"].get<int>() + static_cast<int>(m["grasps"].size()),
             m["candidates"].get<int>());
