@@ -309,9 +309,9 @@ void Scene::Build(const Isometry3d& X_OH_start) {
       }
     } else {
       const Vector3d ext = object.bbox_max() - object.bbox_min();
-      // Cells of a quarter of the largest extent, at most 3 cm (the YCB mug:
-      // 2.9 cm, 40 pieces): finer cells cost time in every contact query.
-      const double cell = std::max(std::min(ext.maxCoeff() / 4.0, 0.03), 1e-3);
+      // Cells of 1/3.5 of the largest extent, at most 3.5 cm (the YCB mug:
+      // 3.3 cm): finer cells cost time in every contact query.
+      const double cell = std::max(std::min(ext.maxCoeff() / 3.5, 0.035), 1e-3);
       for (const auto& pts : DecomposeMesh(object.mesh(), cell)) {
         btConvexHullShape raw;
         for (const auto& p : pts) raw.addPoint(Bt(X_BO * p), false);

@@ -103,9 +103,8 @@ TEST(ExecuteGrasp, CouplingsAndJointAnglesMatchTheKinematicModel) {
   DynamicOptions opt;
   opt.close_time = 1.0;
   opt.settle_time = 0.0;
-  const DynamicOutcome out = ExecuteGrasp(F().object, F().hand, g,
-                                          F().Pregrasp("two_finger_thumb", 0, 0, M_PI / 2), 0.01,
-                                          opt, &log);
+  const DynamicOutcome out = ExecuteGrasp(
+      F().object, F().hand, g, F().Pregrasp("two_finger_thumb", 0, 0, M_PI / 2), 0.01, opt, &log);
   ASSERT_FALSE(log.rows.empty());
   const Eigen::VectorXd q0 = hands::JointPositions(F().hand, g.preshape);
   EXPECT_EQ(log.rows.front().phase, 0);
@@ -210,8 +209,7 @@ TEST(ExecuteGrasp, LiftTestHoldsTheBoxOnlyWithEnoughGraspForce) {
   spec.material = "cardboard";
   spec.recentre = false;
   const objects::Object light = objects::Object::FromPrimitives(
-      {objects::Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))},
-      spec);
+      {objects::Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))}, spec);
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;
   opt.lift_test = true;
@@ -256,7 +254,8 @@ TEST(ExecuteGrasp, RobonautWrapRuns) {
   DynamicOptions opt;
   opt.close_time = 1.5;
   const DynamicOutcome out = ExecuteGrasp(bottle, hand, g, sim.PregraspPose(g, a), 0.0, opt, &log);
-  EXPECT_EQ(log.sensor_names.size(), 4u);  // the four closing fingers (thumb and palm pad do not close)
+  EXPECT_EQ(log.sensor_names.size(),
+            4u);  // the four closing fingers (thumb and palm pad do not close)
   EXPECT_LT(out.max_penetration, 0.002);
   EXPECT_GT(out.sim_time, 1.5);
 }

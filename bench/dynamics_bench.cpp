@@ -1,0 +1,69 @@
+// Dynamic grasp execution benchmarks (one thread): a 5 s Barrett grasp of a
+// primitive object (target: >= 20x faster than real time, <= 0.25 s) and of
+// the concave YCB mug (target: >= 5x, <= 1 s). Each iteration simulates
+// exactly 5 s: approach + closing + settle, with close_time chosen so that
+// the total is 5 s. Counters: sim_time, realtime_factor (sim s / wall s).
+#include <chrono>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "graspx/dynamics/execute.h"
+#include "graspx/hands/library.h"
+#include "graspx/objects/library.h"
+#include "graspx/planner/grasp_simulator.h"
+
+namespace {
+
+using namespace graspx;
+
+volatile double g_sink = 0.0;
+
+void RunGrasp(benchmark::State& state, const objects::Object& object, double theta, double phi,
+              double psi) {
+  const auto& hand = hands::BuiltinHand("barrett");
+  const auto& grasp = hand.FindGraspType("wrap");
+  const planner::GraspSimulator sim(object, hand);
+  planner::Approach a;
+  a.theta = theta;
+  a.phi = phi;
+  a.psi = psi;
+  const Eigen::Isometry3d X = sim.PregraspPose(grasp, a);
+  // Calibrate the closing time so that one execution simulates 5 s.
+  dynamics::DynamicOptions opt;
+  opt.close_time = 0.0;
+  opt.settle_time = 0.0;
+  const double approach = dynamics::ExecuteGrasp(object, hand, grasp, X, 0.0, opt).sim_time;
+  opt.close_time = 5.0 - approach - 0.5;
+  opt.settle_time = 0.5;
+  double sim_total = 0.0, wall_total = 0.0;
+  int status = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const dynamics::DynamicOutcome out = dynamics::ExecuteGrasp(object, hand, grasp, X, 0.0, opt);
+    wall_total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sim_total += out.sim_time;
+    status = static_cast<int>(out.status);
+    g_sink = out.final_grasp_force;
+  }
+  state.counters["sim_time"] = sim_total / state.iterations();
+  state.counters["realtime_factor"] = sim_total / wall_total;
+  state.counters["force_closure"] = status == static_cast<int>(planner::GraspStatus::kForceClosure);
+}
+
+void BM_BarrettWrapRiceBox5s(benchmark::State& state) {
+  static const objects::Object box = objects::LoadObject("rice_box");
+  RunGrasp(state, box, M_PI / 2, 0.0, 0.0);
+}
+BENCHMARK(BM_BarrettWrapRiceBox5s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_BarrettWrapYcbMug5s(benchmark::State& state) {
+  static const objects::Object mug = objects::LoadObject(
+      std::string(GRASPX_SHARED_DATA_DIR) + "/objects/mug/025_mug_google_16k_textured.obj");
+  RunGrasp(state, mug, M_PI / 4, 0.0, 0.0);
+}
+BENCHMARK(BM_BarrettWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
