@@ -92,7 +92,9 @@ class SceneParser {
   }
   void KnownKeys(const json& obj, const std::string& field, std::set<std::string> keys) const {
     for (const auto& [k, v] : obj.items()) {
-      if (!keys.count(k)) Fail(field.empty() ? k : field + "." + k, "unknown field");
+      if (!keys.count(k)) {
+        Warn(file_ + ": " + (field.empty() ? k : field + "." + k) + ": unknown field ignored");
+      }
     }
   }
 
