@@ -16,6 +16,7 @@
 #include <btBulletDynamicsCommon.h>
 #include <Eigen/Eigenvalues>
 
+#include "graspx/dynamics/decomposition.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
 
@@ -155,37 +156,6 @@ std::unique_ptr<btConvexShape> PrimitiveShape(const objects::Primitive& pr) {
   return shape;
 }
 
-/// Approximate convex decomposition of a (possibly concave, hollow) surface
-/// mesh by spatial partitioning: triangles are binned by centroid into cubic
-/// cells of side `cell`, and each cell becomes the convex hull of the
-/// vertices of its triangles (so neighbouring pieces overlap and leave no
-/// gap). Points are returned per piece, in the frame of the mesh.
-std::vector<std::vector<Vector3d>> DecomposeMesh(const objects::TriangleMesh& mesh, double cell) {
-  std::map<std::array<int, 3>, std::vector<int>> bins;
-  for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Vector3d c =
-        (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
-    const std::array<int, 3> key = {static_cast<int>(std::floor(c.x() / cell)),
-                                    static_cast<int>(std::floor(c.y() / cell)),
-                                    static_cast<int>(std::floor(c.z() / cell))};
-    bins[key].push_back(t);
-  }
-  std::vector<std::vector<Vector3d>> pieces;
-  for (const auto& [key, tris] : bins) {
-    std::vector<int> ids;
-    for (int t : tris)
-      for (int k = 0; k < 3; ++k) ids.push_back(mesh.triangles[t][k]);
-    std::sort(ids.begin(), ids.end());
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    std::vector<Vector3d> pts;
-    pts.reserve(ids.size());
-    for (int i : ids) pts.push_back(mesh.vertices[i]);
-    pieces.push_back(std::move(pts));
-  }
-  return pieces;
-}
-
 // ---------------------------------------------------------------------------
 // The simulated scene.
 
@@ -309,10 +279,8 @@ void Scene::Build(const Isometry3d& X_OH_start) {
       }
     } else {
       const Vector3d ext = object.bbox_max() - object.bbox_min();
-      // Cells of 1/3.5 of the largest extent, at most 3.5 cm (the YCB mug:
-      // 3.3 cm): finer cells cost time in every contact query.
-      const double cell = std::max(std::min(ext.maxCoeff() / 3.5, 0.035), 1e-3);
-      for (const auto& pts : DecomposeMesh(object.mesh(), cell)) {
+      const double cell = DefaultCellSize(ext.maxCoeff());
+      for (const auto& pts : ConvexPieces(object.mesh(), cell)) {
         btConvexHullShape raw;
         for (const auto& p : pts) raw.addPoint(Bt(X_BO * p), false);
         raw.recalcLocalAabb();

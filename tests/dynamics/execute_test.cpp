@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -152,6 +153,25 @@ TEST(ExecuteGrasp, Deterministic) {
   EXPECT_EQ(a.final_grasp_force, b.final_grasp_force);
   EXPECT_EQ(a.contacts.size(), b.contacts.size());
   EXPECT_TRUE(a.X_OH.isApprox(b.X_OH, 0.0));
+}
+
+TEST(ExecuteGrasp, ThreadSafeAndDeterministicAcrossThreads) {
+  const auto& g = F().hand.FindGraspType("wrap");
+  DynamicOptions opt;
+  opt.close_time = 0.8;
+  const auto X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
+  const auto X2 = F().Pregrasp("wrap", 0, 0, M_PI / 2);
+  const DynamicOutcome serial1 = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
+  const DynamicOutcome serial2 = ExecuteGrasp(F().object, F().hand, g, X2, 0.0, opt);
+  DynamicOutcome par1, par2;
+  std::thread t1([&] { par1 = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt); });
+  std::thread t2([&] { par2 = ExecuteGrasp(F().object, F().hand, g, X2, 0.0, opt); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(par1.joints, serial1.joints);
+  EXPECT_EQ(par2.joints, serial2.joints);
+  EXPECT_EQ(par1.final_grasp_force, serial1.final_grasp_force);
+  EXPECT_EQ(par2.epsilon_l1, serial2.epsilon_l1);
 }
 
 TEST(ExecuteGrasp, ContactsAreInTheObjectFrameWithNormalsIntoTheObject) {
