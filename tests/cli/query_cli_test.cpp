@@ -112,6 +112,10 @@ TEST_F(QueryCli, AloneTheAnswerIsTheBestStoredRow) {
     const Eigen::Isometry3d X_OH = X_WO.inverse() * Pose(g["hand_base_pose"]);
     const Eigen::Isometry3d X_OH_stored = Pose(best["hand_pose"]);  // export: X_OH
     EXPECT_LT((X_OH.matrix() - X_OH_stored.matrix()).norm(), 1e-9);
+    ASSERT_EQ(g["joints"].size(), best["joints"].size());
+    for (const auto& [name, value] : best["joints"].items()) {
+      EXPECT_DOUBLE_EQ(g["joints"].at(name).get<double>(), value.get<double>()) << name;
+    }
     long long fc = 0, n = 0;
     for (const auto& row : *rows_) {
       if (row["grasp"] != grasp) continue;
