@@ -473,6 +473,16 @@ void Scene::Build(const Isometry3d& X_OH_start) {
   }
 }
 
+/// Collects whether two objects touch (distance below `threshold`).
+struct TouchCallback : btCollisionWorld::ContactResultCallback {
+  bool touching = false;
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    if (cp.getDistance() < 5e-4) touching = true;
+    return 0;
+  }
+};
+
 struct ContactSummary {
   bool hand_object = false;
   bool hand_table = false;
@@ -900,7 +910,11 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
     hold_fingers();
     const ContactSummary cs = scan(false);
     max_pen = std::max(max_pen, cs.max_penetration);
-    if (cs.hand_table) {
+    // The arm-held (kinematic) root body never gets contacts with the
+    // static table from the pipeline: test that pair explicitly.
+    TouchCallback palm_table;
+    world.contactPairTest(sc.bodies[0].rb, sc.table, palm_table);
+    if (cs.hand_table || palm_table.touching) {
       table_hit = true;
       break;
     }

@@ -141,6 +141,19 @@ TEST(ExecuteGrasp, MissingTheObjectGivesNoForceClosure) {
   EXPECT_LT(out.object_displacement, 1e-3);
 }
 
+TEST(ExecuteGrasp, TableInTheWayStopsTheApproach) {
+  // The box at the believed pose, but the hand starts 15 cm lower than its
+  // side pre-grasp (its open fingers below the table top): the approach
+  // meets the table at once.
+  const auto& g = F().hand.FindGraspType("wrap");
+  Eigen::Isometry3d X = F().Pregrasp("wrap", M_PI / 2, 0, M_PI / 2);
+  X.translation().z() -= 0.15;
+  const DynamicOutcome out = ExecuteGrasp(F().object, F().hand, g, X, 0.0);
+  EXPECT_EQ(out.status, planner::GraspStatus::kTableCollision);
+  EXPECT_FALSE(out.force_closure);
+  EXPECT_LT(out.sim_time, 0.1);
+}
+
 TEST(ExecuteGrasp, Deterministic) {
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;
