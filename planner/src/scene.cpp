@@ -19,6 +19,7 @@ using Eigen::VectorXd;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kFar = 0.01;  // m: beyond this, bounding balls bound distances
 
 /// Distance from point p to the segment [a, b].
 double PointSegmentDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
@@ -61,12 +62,14 @@ struct Obstacle {
   std::shared_ptr<geometry::MeshTree> mesh;  // in O
   std::vector<geometry::Convex> parts;       // in O, placed by part_X_OP
   std::vector<Isometry3d> part_X_OP;
+  std::vector<double> part_radius;  // bounding ball about the part's origin
 };
 
 struct HandLink {
   std::vector<geometry::Convex> shapes;
   std::vector<Isometry3d> X_LS;
-  double extent = 0.0;  // radius of a ball about the link origin holding its shapes
+  std::vector<double> radius;  // bounding ball of each shape about its origin
+  double extent = 0.0;         // radius of a ball about the link origin holding its shapes
 };
 
 struct SceneCheckerData {
@@ -80,7 +83,10 @@ struct SceneCheckerData {
   double hand_radius = 0.0;
 
   /// Certified lower bound on the distance between link l at X_WL and obstacle o.
-  double LinkDistance(int l, const Isometry3d& X_WL, int o, int* queries) const {
+  /// With `exact` false, far parts (> kFar) may answer with the looser
+  /// (still certified) gap between bounding balls.
+  double LinkDistance(int l, const Isometry3d& X_WL, int o, int* queries,
+                      bool exact = false) const {
     const Obstacle& ob = obstacles[o];
     const HandLink& link = links[l];
     double best = kInf;
@@ -88,11 +94,19 @@ struct SceneCheckerData {
     for (std::size_t s = 0; s < link.shapes.size(); ++s) {
       const geometry::Placed shape{&link.shapes[s], X_OL * link.X_LS[s]};
       if (ob.mesh) {
-        const geometry::Distance d = ob.mesh->Query(shape, kInf, 0.25);
+        const geometry::Distance d = ob.mesh->Query(shape, kInf, exact ? 0.0 : 0.25);
         ++*queries;
         best = std::min(best, d.intersecting ? -1.0 : d.lower_bound);
       }
       for (std::size_t p = 0; p < ob.parts.size(); ++p) {
+        // Far apart, the bounding balls' gap is a certified lower bound good
+        // enough for conservative advancement (steps of at least kFar).
+        const double ball_gap = (shape.X.translation() - ob.part_X_OP[p].translation()).norm() -
+                                link.radius[s] - ob.part_radius[p];
+        if (!exact && ball_gap > kFar) {
+          best = std::min(best, ball_gap);
+          continue;
+        }
         const geometry::Distance d =
             geometry::ConvexDistance(shape, {&ob.parts[p], ob.part_X_OP[p]}, 1e-6);
         ++*queries;
@@ -185,6 +199,7 @@ SceneChecker::SceneChecker(const Scene& scene, const hands::HandModel& hand,
       for (const auto& p : obj.primitives()) {
         ob.parts.push_back(geometry::PrimitiveConvex(p));
         ob.part_X_OP.push_back(p.X_OP);
+        ob.part_radius.push_back(ob.parts.back().BoundingRadius());
       }
     }
     d.obstacles.push_back(std::move(ob));
@@ -204,6 +219,7 @@ SceneChecker::SceneChecker(const Scene& scene, const hands::HandModel& hand,
     ob.radius = 0.5 * box.size.norm();
     ob.parts.push_back(geometry::Convex::Box(box.size));
     ob.part_X_OP.push_back(Isometry3d::Identity());
+    ob.part_radius.push_back(ob.parts.back().BoundingRadius());
     d.obstacles.push_back(std::move(ob));
   }
 
@@ -216,6 +232,7 @@ SceneChecker::SceneChecker(const Scene& scene, const hands::HandModel& hand,
     for (const auto& s : hand.link(l).collision) {
       hl.shapes.push_back(geometry::HandConvex(s));
       hl.X_LS.push_back(s.X_LS);
+      hl.radius.push_back(hl.shapes.back().BoundingRadius());
       hl.extent =
           std::max(hl.extent, s.X_LS.translation().norm() + hl.shapes.back().BoundingRadius());
     }
@@ -276,7 +293,7 @@ double SceneChecker::ObstacleDistance(const Isometry3d& X_WH, const VectorXd& q)
   for (int l = 0; l < d.hand.num_links(); ++l) {
     if (d.links[l].shapes.empty()) continue;
     for (int o = 0; o < num_obstacles(); ++o) {
-      best = std::min(best, d.LinkDistance(l, X_WH * X_HL[l], o, &queries));
+      best = std::min(best, d.LinkDistance(l, X_WH * X_HL[l], o, &queries, /*exact=*/true));
     }
   }
   return best;

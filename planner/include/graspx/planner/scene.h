@@ -136,8 +136,9 @@ class SceneChecker {
   SweepResult Check(const StoredGrasp& grasp) const;
 
   /// Smallest certified lower bound (m) on the distance between the hand at
-  /// X_WH with joint positions q and the obstacles (+inf without
-  /// obstacles; negative when intersecting).
+  /// X_WH with joint positions q and the obstacles, within 1e-6 m of the
+  /// true distance (+inf without obstacles; negative when intersecting).
+  /// (Check itself may use looser certified bounds far from obstacles.)
   double ObstacleDistance(const Eigen::Isometry3d& X_WH, const Eigen::VectorXd& q) const;
 
  private:
