@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../test_util.h"
+#include "graspx/database/experience_db.h"
 
 namespace {
 
@@ -235,6 +236,55 @@ TEST_F(QueryCli, HumanGraspAndAllTypes) {
     EXPECT_GE(all["grasps"][k - 1]["quality"].get<double>(),
               all["grasps"][k]["quality"].get<double>());
   }
+}
+
+TEST_F(QueryCli, RankByRobustness) {
+  // Give a mediocre force-closure wrap grasp the best robustness (on a copy).
+  const auto copy = *dir_ / "robust.db";
+  std::filesystem::copy_file(*dir_ / "exp.db", copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  json pick;
+  int fc_seen = 0;
+  for (const auto& r : *rows_) {
+    if (r["grasp"] == "wrap" && IsTrue(r["force_closure"]) && ++fc_seen == 4) pick = r;
+  }
+  ASSERT_FALSE(pick.is_null());
+  {
+    auto db = graspx::database::ExperienceDb::Open(copy, graspx::database::OpenMode::kReadWrite);
+    graspx::database::GraspKey key{"rice_box",    "full",        "barrett",
+                                   "wrap",        "kinematic",   pick["i_theta"],
+                                   pick["i_phi"], pick["i_psi"], pick["i_retract"]};
+    ASSERT_TRUE(db.UpdateRobustness(key, 0.9));
+  }
+  WriteFile(*dir_ / "robust.json", Scene(0.6, 0, 0).dump());
+  const RunResult r = RunGraspx("query --db " + Q(copy) + " --scene " + Q(*dir_ / "robust.json") +
+                                " --json --rank robust --top 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no stored robustness"), std::string::npos) << r.err;
+  const json doc = json::parse(r.out);
+  ASSERT_EQ(doc["grasps"].size(), 2u);
+  EXPECT_EQ(doc["grasps"][0]["grid_index"],
+            json({pick["i_theta"], pick["i_phi"], pick["i_psi"], pick["i_retract"]}));
+  EXPECT_EQ(doc["grasps"][0]["robustness"], 0.9);
+  EXPECT_TRUE(doc["grasps"][1]["robustness"].is_null());
+  // The rest follow the metric: the second is the best by quality.
+  const json best = BestRow("wrap", "epsilon_l1");
+  if (best != pick)  // (else the second best; the pick is not the best in this grid)
+    EXPECT_EQ(doc["grasps"][1]["grid_index"],
+              json({best["i_theta"], best["i_phi"], best["i_psi"], best["i_retract"]}));
+  ExpectUsageError(
+      RunGraspx("query --db " + Q(copy) + " --scene " + Q(*dir_ / "robust.json") + " --rank luck"),
+      "--rank");
+}
+
+TEST_F(QueryCli, WithoutHandEveryStoredHandIsSearched) {
+  json scene = Scene(0.6, 0, 0);
+  scene.erase("hand");
+  scene.erase("grasp");
+  const json doc = json::parse(Query(scene, "--json --top 3").out);
+  ASSERT_EQ(doc["searched"].size(), 2u);  // robonaut has no rows; barrett's two built types
+  for (const auto& s : doc["searched"]) EXPECT_EQ(s["hand"], "barrett");
+  EXPECT_EQ(doc["grasps"].size(), 3u);
 }
 
 TEST_F(QueryCli, TableAndExport) {
