@@ -608,7 +608,6 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
   // Initial collision: the preshaped hand already intersects the object.
   world.performDiscreteCollisionDetection();
   {
-    const ContactSummary s = scan(false);
     bool deep = false;
     const int nm = sc.w.dispatcher->getNumManifolds();
     for (int m = 0; m < nm; ++m) {
@@ -618,7 +617,6 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
       for (int p = 0; ho && p < man->getNumContacts(); ++p)
         if (man->getContactPoint(p).getDistance() < -1e-4) deep = true;
     }
-    (void)s;
     if (deep) {
       out.status = planner::GraspStatus::kInitialCollision;
       out.joints = sc.q_lock;
@@ -742,8 +740,6 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
     // Finger forces to DOF torques through the sensor lever (J^T n).
     Eigen::VectorXd tau_grasp = Eigen::VectorXd::Zero(nd);
     Eigen::VectorXd w_vel = Eigen::VectorXd::Ones(nd);
-    const Isometry3d X_WH = Eg(sc.bodies[0].rb->getWorldTransform());
-    const Eigen::VectorXd q_clamped = q;
     for (int i = 0; i < nf; ++i) {
       const Finger& f = sc.fingers[i];
       const double w = f.t_contact < 0
@@ -766,8 +762,6 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
         w_vel(d) = std::min(w_vel(d), w);
       }
     }
-    (void)X_WH;
-    (void)q_clamped;
     for (int d = 0; d < nd; ++d) {
       if (!sc.dof_moving[d]) continue;
       const double tv = opt.kv * (grasp.closing_speed(d) - sd(d));

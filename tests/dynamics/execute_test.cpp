@@ -128,6 +128,25 @@ TEST(ExecuteGrasp, CouplingsAndJointAnglesMatchTheKinematicModel) {
   }
 }
 
+TEST(ExecuteGrasp, BreakawayLetsTheDistalLinkCloseAlone) {
+  // From above across the box's 12 cm side the proximal links of F1/F2
+  // meet the box top edge and stall under the grasp controller's torque
+  // (> 0.5 N m breakaway torque): the distal joints keep closing, so the
+  // fixed 1/3 relation is broken for that finger (TorqueSwitch).
+  const auto& g = F().hand.FindGraspType("wrap");
+  GraspLog log;
+  const DynamicOutcome out =
+      ExecuteGrasp(F().object, F().hand, g, F().Pregrasp("wrap", 0, 0, 0), 0.0, {}, &log);
+  double max_excess = 0.0;
+  for (const char* f : {"f1", "f2", "f3"}) {
+    const double qp = out.joints(F().hand.FindJoint(std::string(f) + "_prox"));
+    const double qd = out.joints(F().hand.FindJoint(std::string(f) + "_dist"));
+    max_excess = std::max(max_excess, qd - qp / 3.0);
+    EXPECT_GT(qd - qp / 3.0, -0.02) << f;  // the distal never lags behind
+  }
+  EXPECT_GT(max_excess, 0.2);
+}
+
 TEST(ExecuteGrasp, MissingTheObjectGivesNoForceClosure) {
   const auto& g = F().hand.FindGraspType("wrap");
   Eigen::Isometry3d X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
