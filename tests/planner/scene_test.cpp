@@ -201,15 +201,9 @@ TEST(Scene, AloneTheBestStoredGraspIsApplicable) {
   EXPECT_EQ(all.considered, static_cast<long long>(e.grasps.size()));
 }
 
-TEST(Scene, NoGraspComesThroughAWall) {
-  const Experience& e = RiceBoxWrap();
-  Scene scene = TargetOnly(e, 0.6, 0.0, 0.0);
-  // A 4 cm wall 3 cm beside the box's +y face (the box is about 0.13 m deep
-  // along y in its frame: bbox from the model).
-  const double y_face = e.object.bbox_max().y();
-  SceneBox wall{Vector3d(0.6, 0.04, 0.4),
-                Isometry3d(Eigen::Translation3d(0.6, y_face + 0.03 + 0.02, 0.2))};
-  scene.boxes.push_back(wall);
+/// Every grasp accepted beside `wall` keeps the brute-force sampled hand out
+/// of it; every rejected one really comes within a few millimetres.
+void ExpectWallRespected(const Experience& e, const Scene& scene, const SceneBox& wall) {
   const SceneChecker checker(scene, *e.hand);
   const Selection sel = SelectApplicable(Ranked(checker, e), -1, true);
   EXPECT_GT(sel.collision, 0);
@@ -218,7 +212,6 @@ TEST(Scene, NoGraspComesThroughAWall) {
             static_cast<long long>(e.grasps.size()));
   std::vector<bool> applicable(e.grasps.size(), false);
   for (int i : sel.chosen) applicable[i] = true;
-  int rejected_checked = 0;
   for (std::size_t i = 0; i < e.grasps.size(); ++i) {
     const double d = BruteForceMotionDistance(e, scene, e.grasps[i], wall, 0.002, 0.01);
     if (applicable[i]) {
@@ -227,16 +220,35 @@ TEST(Scene, NoGraspComesThroughAWall) {
       // Rejected: the sampled hand really comes close (sampling resolution
       // 2 mm in space, so within a few mm) or into the wall.
       EXPECT_LT(d, 0.004) << "grasp " << i << " rejected but clear by " << d;
-      ++rejected_checked;
     }
   }
-  EXPECT_GT(rejected_checked, 0);
-  // The grasps from the wall's side (approach direction towards -y, phi ~ pi/2) are gone.
-  for (int i : sel.chosen) {
+}
+
+TEST(Scene, NoGraspComesThroughAWall) {
+  const Experience& e = RiceBoxWrap();
+  Scene scene = TargetOnly(e, 0.6, 0.0, 0.0);
+  // A 4 cm wall 3 cm beside the box's +y face.
+  const double y_face = e.object.bbox_max().y();
+  SceneBox wall{Vector3d(0.6, 0.04, 0.4),
+                Isometry3d(Eigen::Translation3d(0.6, y_face + 0.03 + 0.02, 0.2))};
+  scene.boxes.push_back(wall);
+  ExpectWallRespected(e, scene, wall);
+  // The grasps from the wall's side (approach direction towards -y) are gone.
+  const SceneChecker checker(scene, *e.hand);
+  for (int i : SelectApplicable(Ranked(checker, e), -1, true).chosen) {
     const Approach& a = e.approaches[i];
     const Vector3d u = ApproachDirection(a.theta, a.phi);
     EXPECT_LT(u.y(), 0.9) << "an approach straight through the wall was accepted";
   }
+}
+
+TEST(Scene, RobonautBesideAWall) {
+  static const Experience e = MakeExperience("bottle", "robonaut", "wrap", "5x8x3");
+  ASSERT_GT(e.grasps.size(), 3u);
+  Scene scene = TargetOnly(e, 0.5, 0.0, 0.0);
+  SceneBox wall{Vector3d(0.5, 0.04, 0.4), Isometry3d(Eigen::Translation3d(0.5, -0.18, 0.2))};
+  scene.boxes.push_back(wall);
+  ExpectWallRespected(e, scene, wall);
 }
 
 TEST(Scene, ObstacleDistanceIsACertifiedLowerBound) {
