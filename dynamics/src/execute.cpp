@@ -720,10 +720,9 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
       const double e2 = f2_des - f2_act;
       // Feed-forward + P (D(1,1) = kp) + integral (removes the steady-state
       // error of the pure P controller; clamped against windup).
-      // Integrated only once every finger touches and the ramp is done.
-      bool all_touch = true;
-      for (const auto& f : sc.fingers) all_touch = all_touch && f.t_contact >= 0;
-      if (all_touch && r >= 1.0 && opt.ki > 0) {
+      // Integrated once the ramp is done (before that the fingers are still
+      // closing onto the object and the error says nothing about a bias).
+      if (r >= 1.0 && opt.ki > 0) {
         const double cap = 0.3 * opt.desired_force / opt.ki;
         force_integral = std::clamp(force_integral + e2 * dt, -cap, cap);
       }
