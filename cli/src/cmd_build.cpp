@@ -306,7 +306,7 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
     for (int l = 0; l < hand.num_links(); ++l) links[hand.link(l).name] = sim.LinkFriction(l);
     materials["link_mu"] = links;
     info.materials_json = materials.dump();
-    info.parameters_json =
+    json parameters =
         json{{"grid", grid.ToString()},
              {"theta", {{"count", grid.n_theta}, {"min", 0.0}, {"max", M_PI}}},
              {"phi", {{"count", grid.n_phi}, {"min", 0.0}, {"step", 2 * M_PI / grid.n_phi}}},
@@ -319,8 +319,22 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
              {"standoff_margin", so.standoff_margin},
              {"cone_edges", so.cone_edges},
              {"metrics", opt.metrics},
-             {"kind", hands::KindName(grasp.kind)}}
-            .dump();
+             {"kind", hands::KindName(grasp.kind)}};
+    if (opt.dynamic) {
+      const dynamics::DynamicOptions d;
+      parameters["dynamic"] = {{"step", d.step},
+                               {"approach_speed", d.approach_speed},
+                               {"close_time", d.close_time},
+                               {"settle_time", d.settle_time},
+                               {"ramp_time", d.ramp_time},
+                               {"desired_force", d.desired_force},
+                               {"kp", d.kp},
+                               {"ki", d.ki},
+                               {"kd", d.kd},
+                               {"kv", d.kv},
+                               {"solver_iterations", d.solver_iterations}};
+    }
+    info.parameters_json = parameters.dump();
     info.graspx_version = GRASPX_VERSION;
     info.max_radius = object.max_radius();
     info.center_of_mass = object.mass_properties().p_OScm;
