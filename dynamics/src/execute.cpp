@@ -650,8 +650,9 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
       int k = 0;
       if (sc.broken[d] && dof.joints.size() > 1) k = 1;
       const auto& c = dof.joints[k];
-      s(d) = (q(c.joint) - c.offset) / c.ratio;
-      sd(d) = qd(c.joint) / c.ratio;
+      const double ratio = c.ratio != 0 ? c.ratio : 1.0;  // a zero ratio never drives
+      s(d) = (q(c.joint) - c.offset) / ratio;
+      sd(d) = qd(c.joint) / ratio;
     }
   };
 
@@ -803,7 +804,8 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
       const int k_drive = sc.broken[d] && dof.joints.size() > 1 ? 1 : 0;
       const int jd = dof.joints[k_drive].joint;
       const double limit = hand.joint(jd).max_effort > 0 ? hand.joint(jd).max_effort : 5.0;
-      const double tq = std::clamp(tau_dof(d) / dof.joints[k_drive].ratio, -limit, limit);
+      const double ratio = dof.joints[k_drive].ratio != 0 ? dof.joints[k_drive].ratio : 1.0;
+      const double tq = std::clamp(tau_dof(d) / ratio, -limit, limit);
       const Vector3d a_W = sc.JointAxisW(jd);
       const auto& jt = hand.joint(jd);
       sc.bodies[sc.link_body[jt.child_link]].rb->applyTorque(Bt(tq * a_W));
