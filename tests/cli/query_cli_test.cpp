@@ -19,7 +19,12 @@ using graspx::test::ScratchDir;
 using graspx::test::WriteFile;
 using nlohmann::json;
 
-std::string Q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::string Q(const std::filesystem::path& p) {
+  std::string q = "'";  // (built by appends: GCC 12 warns falsely on "'" + s + "'")
+  q += p.string();
+  q += '\'';
+  return q;
+}
 bool IsTrue(const json& v) { return v.is_boolean() ? v.get<bool>() : v.get<double>() != 0; }
 
 class QueryCli : public ::testing::Test {
@@ -269,9 +274,10 @@ TEST_F(QueryCli, RankByRobustness) {
   EXPECT_TRUE(doc["grasps"][1]["robustness"].is_null());
   // The rest follow the metric: the second is the best by quality.
   const json best = BestRow("wrap", "epsilon_l1");
-  if (best != pick)  // (else the second best; the pick is not the best in this grid)
+  if (best != pick) {  // (else the second best; the pick is not the best in this grid)
     EXPECT_EQ(doc["grasps"][1]["grid_index"],
               json({best["i_theta"], best["i_phi"], best["i_psi"], best["i_retract"]}));
+  }
   ExpectUsageError(
       RunGraspx("query --db " + Q(copy) + " --scene " + Q(*dir_ / "robust.json") + " --rank luck"),
       "--rank");
