@@ -136,26 +136,51 @@ struct SceneCheckerData {
     }
   }
 
-  /// Link l of the hand at X_WH while the joints move on the straight line
-  /// q0 + s (q1 - q0), s in [0, 1], against obstacle o.
+  /// Link l of the hand at X_WH while its joints move from q0 to q1, each
+  /// monotonically and with any timing between joints: certified for the
+  /// whole box of configurations between q0 and q1 (over the link's
+  /// ancestors) by subdivision. A sub-box with centre c and half widths h
+  /// moves every link point by at most sum_j h_j rho_jl from its place at c.
   bool ClosingClear(int l, const Isometry3d& X_WH, const VectorXd& q0, const VectorXd& q1, int o,
                     int* queries) const {
-    double rate = 0.0;  // bound on a link point's motion per unit s
-    for (int j : ancestors[l]) rate += std::abs(q1(j) - q0(j)) * rho[j][l];
-    if (rate <= 0) return true;  // the link does not move (its pose is checked by the translation)
+    double reach = 0.0;  // bound on a link point's motion over the whole box
+    for (int j : ancestors[l]) reach += std::abs(q1(j) - q0(j)) * rho[j][l];
+    if (reach <= 0) return true;  // the link does not move (its pose is checked by the translation)
     const Obstacle& ob = obstacles[o];
     const Vector3d c1 = (X_WH * hands::ForwardKinematics(hand, q1)[l]).translation();
-    if ((ob.centre_W - c1).norm() > links[l].extent + rate + ob.radius) return true;
+    if ((ob.centre_W - c1).norm() > links[l].extent + reach + ob.radius) return true;
     const double tol = options.clearance;
-    double s = 0.0;
-    for (;;) {
-      const VectorXd q = q0 + s * (q1 - q0);
-      const Isometry3d X_WL = X_WH * hands::ForwardKinematics(hand, q)[l];
-      const double d = LinkDistance(l, X_WL, o, queries);
-      if (d < tol) return false;
-      if (s >= 1.0) return true;
-      s = std::min(1.0, s + d / rate);
+    struct Box {
+      VectorXd lo, hi;
+    };
+    std::vector<Box> stack{{q0.cwiseMin(q1), q0.cwiseMax(q1)}};
+    int budget = 4000;  // sub-boxes; beyond it the motion counts as a collision
+    while (!stack.empty()) {
+      if (--budget < 0) return false;
+      const Box box = std::move(stack.back());
+      stack.pop_back();
+      const VectorXd c = 0.5 * (box.lo + box.hi);
+      double bound = 0.0;
+      int split = -1;
+      double widest = 0.0;
+      for (int j : ancestors[l]) {
+        const double w = 0.5 * (box.hi(j) - box.lo(j)) * rho[j][l];
+        bound += w;
+        if (w > widest) {
+          widest = w;
+          split = j;
+        }
+      }
+      const double d = LinkDistance(l, X_WH * hands::ForwardKinematics(hand, c)[l], o, queries);
+      if (d < tol) return false;  // a configuration of the box within clearance
+      if (d - bound >= tol || split < 0) continue;
+      Box left = box, right = box;
+      left.hi(split) = c(split);
+      right.lo(split) = c(split);
+      stack.push_back(std::move(left));
+      stack.push_back(std::move(right));
     }
+    return true;
   }
 };
 

@@ -145,7 +145,7 @@ double BoxSignedDistance(const Vector3d& p_B, const Vector3d& half) {
 
 /// Smallest signed distance between the sampled hand and a box along the
 /// whole motion of a stored grasp (translation sampled every `dt`, closing
-/// every `ds`).
+/// on a grid of step `ds` of the joint box between preshape and final).
 double BruteForceMotionDistance(const Experience& e, const Scene& scene, const StoredGrasp& g,
                                 const SceneBox& box, double dt, double ds) {
   static const auto samples = HandSamples(*e.hand, 0.002);
@@ -169,8 +169,32 @@ double BruteForceMotionDistance(const Experience& e, const Scene& scene, const S
     X.translation() += t * dir;
     at(X, g.q_preshape);
   }
-  for (double s = 0; s <= 1 + 1e-12; s += ds)
-    at(X_WH, g.q_preshape + s * (g.q_final - g.q_preshape));
+  // Closing: every joint anywhere between its preshape and final value
+  // (any timing between joints), per link over a grid of its moving
+  // ancestor joints with `1 / ds` intervals each.
+  const int n = static_cast<int>(std::lround(1.0 / ds));
+  for (int l = 0; l < e.hand->num_links(); ++l) {
+    std::vector<int> moving;
+    for (int j = e.hand->link(l).parent_joint; j >= 0;
+         j = e.hand->link(e.hand->joint(j).parent_link).parent_joint) {
+      if (g.q_final(j) != g.q_preshape(j)) moving.push_back(j);
+    }
+    std::vector<int> idx(moving.size(), 0);
+    for (;;) {
+      VectorXd q = g.q_preshape;
+      for (std::size_t m = 0; m < moving.size(); ++m) {
+        const int j = moving[m];
+        q(j) += (g.q_final(j) - g.q_preshape(j)) * idx[m] / n;
+      }
+      const Isometry3d X_WL = X_WH * hands::ForwardKinematics(*e.hand, q)[l];
+      for (const auto& [link, p_L] : samples) {
+        if (link == l) best = std::min(best, BoxSignedDistance(X_BW * (X_WL * p_L), half));
+      }
+      std::size_t m = 0;
+      while (m < idx.size() && ++idx[m] > n) idx[m++] = 0;
+      if (m == idx.size()) break;
+    }
+  }
   return best;
 }
 
@@ -203,7 +227,7 @@ TEST(Scene, AloneTheBestStoredGraspIsApplicable) {
 
 /// Every grasp accepted beside `wall` keeps the brute-force sampled hand out
 /// of it; every rejected one really comes within a few millimetres.
-void ExpectWallRespected(const Experience& e, const Scene& scene, const SceneBox& wall) {
+void ExpectWallRespected(const Experience& e, const Scene& scene, const SceneBox& wall, double ds) {
   const SceneChecker checker(scene, *e.hand);
   const Selection sel = SelectApplicable(Ranked(checker, e), -1, true);
   EXPECT_GT(sel.collision, 0);
@@ -213,7 +237,7 @@ void ExpectWallRespected(const Experience& e, const Scene& scene, const SceneBox
   std::vector<bool> applicable(e.grasps.size(), false);
   for (int i : sel.chosen) applicable[i] = true;
   for (std::size_t i = 0; i < e.grasps.size(); ++i) {
-    const double d = BruteForceMotionDistance(e, scene, e.grasps[i], wall, 0.002, 0.01);
+    const double d = BruteForceMotionDistance(e, scene, e.grasps[i], wall, 0.002, ds);
     if (applicable[i]) {
       EXPECT_GE(d, 0.0) << "grasp " << i << " passes through the wall";
     } else {
@@ -232,7 +256,7 @@ TEST(Scene, NoGraspComesThroughAWall) {
   SceneBox wall{Vector3d(0.6, 0.04, 0.4),
                 Isometry3d(Eigen::Translation3d(0.6, y_face + 0.03 + 0.02, 0.2))};
   scene.boxes.push_back(wall);
-  ExpectWallRespected(e, scene, wall);
+  ExpectWallRespected(e, scene, wall, 0.05);
   // The grasps from the wall's side (approach direction towards -y) are gone.
   const SceneChecker checker(scene, *e.hand);
   for (int i : SelectApplicable(Ranked(checker, e), -1, true).chosen) {
@@ -248,7 +272,7 @@ TEST(Scene, RobonautBesideAWall) {
   Scene scene = TargetOnly(e, 0.5, 0.0, 0.0);
   SceneBox wall{Vector3d(0.5, 0.04, 0.4), Isometry3d(Eigen::Translation3d(0.5, -0.18, 0.2))};
   scene.boxes.push_back(wall);
-  ExpectWallRespected(e, scene, wall);
+  ExpectWallRespected(e, scene, wall, 0.125);  // 4 moving joints per finger: 9^4 configurations
 }
 
 TEST(Scene, ObstacleDistanceIsACertifiedLowerBound) {

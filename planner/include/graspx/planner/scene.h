@@ -18,10 +18,12 @@
 /// joints. The checker certifies that this motion keeps every hand link at
 /// least `clearance` away from every obstacle (every scene object but the
 /// target, and every box), by conservative advancement on certified GJK
-/// lower bounds (planner/src/convex.h): along the straight path, and along
-/// the straight line in joint space from the preshape to the final joints
-/// (an approximation of the simulator's closing path, which moves each joint
-/// monotonically between the same end values). The table is not an
+/// lower bounds (planner/src/convex.h): along the straight path, and, for
+/// the closing, over the whole box of joint configurations between the
+/// preshape and the final joints (every joint anywhere between its two end
+/// values), which holds the simulator's closing path whatever the timing
+/// between fingers and breakaway (each joint moves monotonically between the
+/// same end values). The table is not an
 /// obstacle: the database build already rejected grasps that touch it.
 #include <functional>
 #include <memory>
