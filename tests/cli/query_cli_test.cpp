@@ -175,6 +175,14 @@ TEST_F(QueryCli, ObjectsWithoutRowsAreObstacles) {
   EXPECT_GT(m["collisions_by_obstacle"]["objects[1] ycb_mug"].get<int>(), 0) << m.dump();
   EXPECT_EQ(m["rejected"]["collision"].get<int>() + static_cast<int>(m["grasps"].size()),
             m["candidates"].get<int>());
+  // A relative "file" is found next to the scene file.
+  std::filesystem::create_directories(*dir_ / "meshes");
+  std::filesystem::copy_file(mesh, *dir_ / "meshes/cup.obj",
+                             std::filesystem::copy_options::overwrite_existing);
+  scene["objects"][1] = {{"file", "meshes/cup.obj"}, {"name", "cup"}, {"pose", {0.6, 0.14, 0.0}}};
+  const json rel = json::parse(Query(scene, "--json --all --top 1000").out);
+  EXPECT_EQ(rel["collisions_by_obstacle"]["objects[1] cup"],
+            m["collisions_by_obstacle"]["objects[1] ycb_mug"]);
   // Far away, it blocks nothing.
   scene["objects"][1]["pose"] = {1.6, 1.0, 0.0};
   const json far = json::parse(Query(scene, "--json --all").out);
