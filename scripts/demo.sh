@@ -17,11 +17,14 @@ echo "== built-in objects and hands"
 echo
 echo "== 1. offline: building the grasp-experience database $db"
 # The seed's power-grasp grid (9 x 17 x 9 = 1377 approaches) for the rice box
-# and the mug with both hands; Robonaut's other grasp types on a coarser grid.
+# and the bottle; Robonaut's grasp types of the mug on a coarser grid. (The
+# open Barrett hand spans 31 cm: on the short mug, orange and zip disc box
+# its fingers meet the table, so those sweeps end as table collisions.)
 "$graspx" build --db "$db" --object rice_box --hand barrett --grasp wrap
-"$graspx" build --db "$db" --object mug --hand barrett --grasp wrap
+"$graspx" build --db "$db" --object bottle --hand barrett --grasp wrap
 "$graspx" build --db "$db" --object rice_box --hand robonaut --grasp thumb_wrap
 "$graspx" build --db "$db" --object mug --hand robonaut --grasp all --grid 5x9x5x3
+"$graspx" export --db "$db" --format csv --output "$out/experience.csv"
 echo
 echo "== 2. online: the best applicable grasp of the rice box in a cluttered scene"
 "$graspx" query --db "$db" --scene "$here/docs/examples/scene.json" --top 3 \
