@@ -534,7 +534,7 @@ DynamicOutcome ExecuteGrasp(const objects::Object& object, const hands::HandMode
     o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return o;
   };
-  if (z_P_O.z() > 1e-9) {
+  if (z_P_O.z() > 1e-5) {  // as the kinematic simulator: 1.5708 counts as horizontal
     out.status = planner::GraspStatus::kUnreachable;
     out.joints = hands::JointPositions(hand, grasp.preshape);
     out.dofs = grasp.preshape;
