@@ -3,6 +3,9 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
+#include <thread>
+
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -493,10 +496,38 @@ HeaderInfo ReadHeader(ExperienceDb::Impl& impl) {
     }
     return value;
   };
-  h.application_id = scalar("PRAGMA application_id");
-  h.user_version = scalar("PRAGMA user_version");
-  h.tables = scalar("SELECT count(*) FROM sqlite_schema");
+  // One read transaction, so that the three values come from one snapshot
+  // even while another process is creating the schema.
+  const bool own_tx = sqlite3_get_autocommit(impl.db) != 0;
+  if (own_tx) sqlite3_exec(impl.db, "BEGIN", nullptr, nullptr, nullptr);
+  try {
+    h.application_id = scalar("PRAGMA application_id");
+    h.user_version = scalar("PRAGMA user_version");
+    h.tables = scalar("SELECT count(*) FROM sqlite_schema");
+  } catch (...) {
+    if (own_tx) sqlite3_exec(impl.db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  if (own_tx) sqlite3_exec(impl.db, "COMMIT", nullptr, nullptr, nullptr);
   return h;
+}
+
+/// `PRAGMA journal_mode = WAL` needs an exclusive lock and does not wait on
+/// SQLite's busy handler: retry for up to 30 s while other processes (MPI
+/// ranks) hold the file.
+void SetWalMode(ExperienceDb::Impl& impl) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      impl.Exec("PRAGMA journal_mode = WAL");
+      return;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      const bool busy =
+          what.find("locked") != std::string::npos || what.find("busy") != std::string::npos;
+      if (!busy || attempt >= 6000) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
 }
 
 void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
@@ -574,7 +605,7 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
     }
     // A new database: create the schema (re-checked inside the write lock, in
     // case another process created it meanwhile).
-    impl->Exec("PRAGMA journal_mode = WAL");
+    SetWalMode(*impl);
     Transaction tx(*impl);
     h = ReadHeader(*impl);
     if (h.application_id == 0 && h.user_version == 0 && h.tables == 0) {
@@ -593,7 +624,7 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
   if (impl->read_only) {
     impl->Exec("PRAGMA query_only = 1");
   } else {
-    impl->Exec("PRAGMA journal_mode = WAL");
+    SetWalMode(*impl);
     impl->Exec("PRAGMA synchronous = NORMAL");
   }
   impl->Exec("PRAGMA foreign_keys = ON");
