@@ -17,7 +17,13 @@ using graspx::test::RunGraspx;
 using graspx::test::ScratchDir;
 using graspx::test::WriteFile;
 
-std::string Q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+// Shell-quoted path. (Built with append rather than operator+: GCC 12 issues a
+// false -Wrestrict warning for "'" + std::string&&.)
+std::string Q(const std::filesystem::path& p) {
+  std::string quoted = "'";
+  quoted.append(p.string()).append("'");
+  return quoted;
+}
 
 void MakeDb(const std::filesystem::path& path, int first, int count,
             const std::string& object = "mug") {
