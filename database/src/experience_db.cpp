@@ -216,6 +216,22 @@ std::vector<std::pair<std::string, double>> ParseJoints(const std::string& text)
   return joints;
 }
 
+/// The grasp key stored in columns col .. col + 8 (object, model, hand, grasp,
+/// mode, i_theta, i_phi, i_psi, i_retract).
+GraspKey KeyFromColumns(const Stmt& s, int col) {
+  GraspKey k;
+  k.object = s.Text(col);
+  k.model = s.Text(col + 1);
+  k.hand = s.Text(col + 2);
+  k.grasp = s.Text(col + 3);
+  k.mode = s.Text(col + 4);
+  k.i_theta = s.Int(col + 5);
+  k.i_phi = s.Int(col + 6);
+  k.i_psi = s.Int(col + 7);
+  k.i_retract = s.Int(col + 8);
+  return k;
+}
+
 Eigen::Isometry3d PoseFromColumns(const Stmt& s, int col) {
   Eigen::Quaterniond q(s.Double(col + 3), s.Double(col + 4), s.Double(col + 5), s.Double(col + 6));
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -379,15 +395,7 @@ struct ExperienceDb::Impl {
   static GraspRecord ReadGrasp(const Stmt& s, long long* id) {
     GraspRecord r;
     *id = s.Int64(0);
-    r.key.object = s.Text(1);
-    r.key.model = s.Text(2);
-    r.key.hand = s.Text(3);
-    r.key.grasp = s.Text(4);
-    r.key.mode = s.Text(5);
-    r.key.i_theta = s.Int(6);
-    r.key.i_phi = s.Int(7);
-    r.key.i_psi = s.Int(8);
-    r.key.i_retract = s.Int(9);
+    r.key = KeyFromColumns(s, 1);
     r.theta = s.Double(10);
     r.phi = s.Double(11);
     r.psi = s.Double(12);
@@ -811,15 +819,7 @@ void ExperienceDb::ForEachGraspSummary(
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   GraspSummary g;
   while (s.Step()) {
-    g.key.object = s.Text(0);
-    g.key.model = s.Text(1);
-    g.key.hand = s.Text(2);
-    g.key.grasp = s.Text(3);
-    g.key.mode = s.Text(4);
-    g.key.i_theta = s.Int(5);
-    g.key.i_phi = s.Int(6);
-    g.key.i_psi = s.Int(7);
-    g.key.i_retract = s.Int(8);
+    g.key = KeyFromColumns(s, 0);
     g.theta = s.Double(9);
     g.phi = s.Double(10);
     g.psi = s.Double(11);
