@@ -5,7 +5,7 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE benchmark::benchmark graspx::objects graspx::hands
-                        graspx::planner graspx::dynamics graspx::database)
+                        graspx::planner graspx::dynamics graspx::database graspx_cli)
   target_compile_options(${name} PRIVATE ${GRASPX_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -25,6 +25,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "graspx/cli/experience.h"
 #include "graspx/database/experience_db.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/hands/library.h"
@@ -42,7 +43,7 @@ volatile long long g_sink = 0;
 const char* kGrid = "9x17x11x6";
 const char* kGrasp = "two_finger_thumb";
 
-fs::path DbPath() { return fs::temp_directory_path() / "graspx_query_bench_v1.db"; }
+fs::path DbPath() { return fs::temp_directory_path() / "graspx_query_bench_v2.db"; }
 
 /// Builds (once) the database by the real simulator, in threads.
 void EnsureDatabase() {
@@ -64,23 +65,9 @@ void EnsureDatabase() {
     pool.emplace_back([&, t]() {
       for (int i = t; i < grid.size(); i += threads) {
         const planner::Approach a = grid.at(i);
-        const planner::GraspOutcome out = sim.Simulate(grasp, a);
-        database::GraspRecord& r = records[i];
-        r.key = {"rice_box", "full",  "barrett", kGrasp,     "kinematic",
-                 a.i_theta,  a.i_phi, a.i_psi,   a.i_retract};
-        r.theta = a.theta;
-        r.phi = a.phi;
-        r.psi = a.psi;
-        r.retract = a.retract;
-        r.status = planner::StatusName(out.status);
-        r.force_closure = out.status == planner::GraspStatus::kForceClosure;
-        r.epsilon_l1 = out.quality.epsilon_l1;
-        r.volume_l1 = out.quality.volume_l1;
-        r.X_OH = out.X_OH;
-        r.X_OH_pregrasp = out.X_OH_pregrasp;
-        for (int j = 0; j < hand.num_joints(); ++j) {
-          r.joints.emplace_back(hand.joint(j).name, out.joints(j));
-        }
+        // Stored exactly as `graspx build` stores a grasp.
+        records[i] =
+            cli::ToRecord(sim.Simulate(grasp, a), a, object, hand, kGrasp, "kinematic", 0.0);
       }
     });
   }
