@@ -9,5 +9,5 @@ foreach(src ${bench_sources})
   target_compile_options(${name} PRIVATE ${GRASPX_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GRASPX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+    GRASPX_YCB_DIR="${PROJECT_SOURCE_DIR}/data/ycb")
 endforeach()

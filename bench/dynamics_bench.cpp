@@ -58,8 +58,8 @@ void BM_BarrettWrapRiceBox5s(benchmark::State& state) {
 BENCHMARK(BM_BarrettWrapRiceBox5s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_BarrettWrapYcbMug5s(benchmark::State& state) {
-  static const objects::Object mug = objects::LoadObject(
-      std::string(GRASPX_SHARED_DATA_DIR) + "/objects/mug/025_mug_google_16k_textured.obj");
+  static const objects::Object mug =
+      objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
   RunGrasp(state, mug, M_PI / 4, 0.0, 0.0);
 }
 BENCHMARK(BM_BarrettWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);

@@ -63,9 +63,9 @@ BENCHMARK(BM_RiceBoxWrap1377)->Unit(benchmark::kMillisecond)->UseRealTime()->Ite
 
 void BM_YcbMugWrap1377(benchmark::State& state) {
   const std::filesystem::path mug =
-      std::filesystem::path(GRASPX_SHARED_DATA_DIR) / "objects/mug/025_mug_google_16k_textured.obj";
+      std::filesystem::path(GRASPX_YCB_DIR) / "mug/025_mug_google_16k_textured.obj";
   if (!std::filesystem::exists(mug)) {
-    state.SkipWithError("YCB mug mesh not found (../shared/data)");
+    state.SkipWithError("YCB mug mesh not found (data/ycb)");
     return;
   }
   Sweep(state, objects::LoadObject(mug.string()), "barrett", "wrap", 1);

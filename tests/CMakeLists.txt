@@ -18,8 +18,7 @@ foreach(src ${test_sources})
   target_compile_options(${target} PRIVATE ${GRASPX_WARNINGS})
   target_compile_definitions(${target} PRIVATE
     GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GRASPX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    GRASPX_YCB_DIR="${PROJECT_SOURCE_DIR}/data/ycb"
     GRASPX_EXE="$<TARGET_FILE:graspx>")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "GRASPX_SHARED_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
 endforeach()

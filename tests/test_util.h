@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers for the test suite: run the graspx executable, make scratch
-// files, find the shared YCB data.
+// files, find the repository's YCB meshes.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -72,10 +72,8 @@ inline RunResult RunGraspx(const std::string& args) {
   return r;
 }
 
-/// ../shared/data (or $GRASPX_SHARED_DATA_DIR): the YCB meshes.
-inline std::filesystem::path SharedDataDir() {
-  if (const char* env = std::getenv("GRASPX_SHARED_DATA_DIR")) return env;
-  return GRASPX_SHARED_DATA_DIR;
-}
+/// The repository's copy of the YCB meshes (data/ycb, CC BY 4.0, see its
+/// README.md): <object>/<ycb id>_google_16k_textured.obj.
+inline std::filesystem::path YcbDir() { return GRASPX_YCB_DIR; }
 
 }  // namespace graspx::test

@@ -11,8 +11,8 @@ namespace {
 
 using graspx::test::RunGraspx;
 using graspx::test::ScratchDir;
-using graspx::test::SharedDataDir;
 using graspx::test::WriteFile;
+using graspx::test::YcbDir;
 using nlohmann::json;
 
 TEST(ObjectsCliTest, ListsBuiltinObjects) {
@@ -56,8 +56,7 @@ TEST(ObjectsCliTest, ObjectInfoJsonFields) {
 }
 
 TEST(ObjectsCliTest, MeshFileInMillimetres) {
-  const std::string mug =
-      (SharedDataDir() / "objects/mug/025_mug_google_16k_textured.obj").string();
+  const std::string mug = (YcbDir() / "mug/025_mug_google_16k_textured.obj").string();
   const auto m = RunGraspx("object-info --object '" + mug + "' --json");
   ASSERT_EQ(m.exit_code, 0) << m.err;
   const json d = json::parse(m.out);

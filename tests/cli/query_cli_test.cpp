@@ -168,7 +168,7 @@ TEST_F(QueryCli, ObjectsWithoutRowsAreObstacles) {
   const json doc = json::parse(Query(scene, "--json --all").out);
   EXPECT_GT(doc["collisions_by_obstacle"]["objects[1] mug"].get<int>(), 0) << doc.dump();
   // A mesh file (YCB mug) as the neighbour: the same kind of answer.
-  const auto mesh = graspx::test::SharedDataDir() / "objects/mug/025_mug_google_16k_textured.obj";
+  const auto mesh = graspx::test::YcbDir() / "mug/025_mug_google_16k_textured.obj";
   ASSERT_TRUE(std::filesystem::exists(mesh));
   scene["objects"][1] = {{"file", mesh.string()}, {"name", "ycb_mug"}, {"pose", {0.6, 0.14, 0.0}}};
   const json m = json::parse(Query(scene, "--json --all --top 1000").out);

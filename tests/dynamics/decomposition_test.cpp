@@ -31,8 +31,8 @@ bool InsideHull(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3
 }
 
 TEST(ConvexPieces, MugCavityStaysEmptyAndSurfaceIsCovered) {
-  const objects::Object mug = objects::LoadObject(std::string(GRASPX_SHARED_DATA_DIR) +
-                                                  "/objects/mug/025_mug_google_16k_textured.obj");
+  const objects::Object mug =
+      objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
   const auto& mesh = mug.mesh();
   const Eigen::Vector3d ext = mug.bbox_max() - mug.bbox_min();
   const double cell = DefaultCellSize(ext.maxCoeff());

@@ -18,8 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 using graspx::test::ScratchDir;
-using graspx::test::SharedDataDir;
 using graspx::test::WriteFile;
+using graspx::test::YcbDir;
 
 /// True when a small sphere at p_O collides with any collision part.
 bool Occupied(const Object& o, const Vector3d& p_O, double r = 0.001) {
@@ -126,7 +126,7 @@ TEST(LibraryTest, UnknownNamesModelsAndFilesAreReported) {
 }
 
 TEST(LibraryTest, MeshFilesAndUnits) {
-  const fs::path orange = SharedDataDir() / "objects/orange/017_orange_google_16k_textured.obj";
+  const fs::path orange = YcbDir() / "orange/017_orange_google_16k_textured.obj";
   const Object o = LoadObject(orange.string());
   EXPECT_EQ(o.model(), "mesh");
   EXPECT_EQ(o.name(), "017_orange_google_16k_textured");

@@ -17,8 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using graspx::test::ScratchDir;
-using graspx::test::SharedDataDir;
 using graspx::test::WriteFile;
+using graspx::test::YcbDir;
 
 struct Ycb {
   const char* file;
@@ -68,7 +68,7 @@ double ObjVolume(const fs::path& path, std::size_t* faces) {
 TEST(MeshTest, YcbMeshesLoadWatertightWithReadmeVolumes) {
   for (const Ycb& y : kYcb) {
     SCOPED_TRACE(y.file);
-    const fs::path path = SharedDataDir() / "objects" / y.file;
+    const fs::path path = YcbDir() / y.file;
     MeshLoadReport report;
     const TriangleMesh mesh = LoadMesh(path, 1.0, &report);
     std::size_t faces = 0;
@@ -93,17 +93,15 @@ TEST(MeshTest, YcbMeshesLoadWatertightWithReadmeVolumes) {
 TEST(MeshTest, PositionWeldWouldBreakTheMugButNotTheOrange) {
   // README "Watertightness": welding coincident positions makes 3 meshes
   // non-manifold; LoadMesh keeps the file's indices instead.
-  const TriangleMesh mug =
-      LoadMesh(SharedDataDir() / "objects/mug/025_mug_google_16k_textured.obj");
+  const TriangleMesh mug = LoadMesh(YcbDir() / "mug/025_mug_google_16k_textured.obj");
   TriangleMesh welded = WeldExactDuplicates(mug);
   EXPECT_LT(welded.vertices.size(), mug.vertices.size());
-  const TriangleMesh orange =
-      LoadMesh(SharedDataDir() / "objects/orange/017_orange_google_16k_textured.obj");
+  const TriangleMesh orange = LoadMesh(YcbDir() / "orange/017_orange_google_16k_textured.obj");
   EXPECT_EQ(WeldExactDuplicates(orange).vertices.size(), orange.vertices.size());
 }
 
 TEST(MeshTest, ScaleAndBinaryStl) {
-  const fs::path stl = SharedDataDir() / "objects/mug/025_mug_google_16k_textured_vhacd.stl";
+  const fs::path stl = YcbDir() / "mug/025_mug_google_16k_textured_vhacd.stl";
   MeshLoadReport report;
   const TriangleMesh m = LoadMesh(stl, 1.0, &report);
   EXPECT_EQ(report.input_triangles, 1436u);
@@ -192,7 +190,7 @@ TEST(MeshTest, BadInputThrowsNamingTheFile) {
   ExpectBad(dir / "garbage.ply", "garbage ply");
   // Truncated binary STL: header says 1436 triangles, 3000 bytes present.
   const std::string stl =
-      graspx::test::ReadFile(SharedDataDir() / "objects/mug/025_mug_google_16k_textured_vhacd.stl");
+      graspx::test::ReadFile(YcbDir() / "mug/025_mug_google_16k_textured_vhacd.stl");
   WriteFile(dir / "truncated.stl", stl.substr(0, 3000));
   ExpectBad(dir / "truncated.stl", "truncated stl");
   WriteFile(dir / "truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2");
