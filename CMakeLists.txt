@@ -30,18 +30,17 @@ if(GRASPX_WITH_MPI)
   find_package(MPI COMPONENTS C)
 endif()
 
-# Where built-in models live; GRASPX_DATA_DIR in the environment overrides it.
-set(GRASPX_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
-
 set(GRASPX_WARNINGS -Wall -Wextra)
 include(cmake/graspx.cmake)
 
+add_subdirectory(core)
 add_subdirectory(objects)
 add_subdirectory(hands)
 add_subdirectory(planner)
 add_subdirectory(dynamics)
 add_subdirectory(database)
 add_subdirectory(cli)
+graspx_add_umbrella()
 
 if(GRASPX_BUILD_TESTS)
   enable_testing()

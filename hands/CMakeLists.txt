@@ -5,5 +5,4 @@ if(TARGET console_bridge::console_bridge)
 endif()
 graspx_add_library(hands
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS ${urdfdom_LIBRARIES} ${_graspx_hands_cb} nlohmann_json::nlohmann_json
-  SYSTEM_INCLUDES ${urdfdom_INCLUDE_DIRS})
+  PRIVATE_DEPS graspx::core urdfdom::urdfdom_model ${_graspx_hands_cb} nlohmann_json::nlohmann_json)

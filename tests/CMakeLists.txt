@@ -10,15 +10,25 @@ foreach(src ${test_sources})
   add_executable(${target} ${src})
   target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main)
   if(folder STREQUAL "cli")
-    target_link_libraries(${target} PRIVATE graspx_cli)
+    # The CLI tests read the databases they build with sqlite3.
+    target_link_libraries(${target} PRIVATE graspx_cli SQLite::SQLite3)
     add_dependencies(${target} graspx)
   else()
-    target_link_libraries(${target} PRIVATE graspx::${folder})
+    # White-box tests may use what the library's implementation uses (its
+    # private dependencies: FCL, SQLite, ...), as they include its src/.
+    get_target_property(library_deps graspx_${folder} LINK_LIBRARIES)
+    if(NOT library_deps)
+      set(library_deps "")
+    endif()
+    target_link_libraries(${target} PRIVATE graspx::${folder} ${library_deps})
   endif()
   target_compile_options(${target} PRIVATE ${GRASPX_WARNINGS})
   target_compile_definitions(${target} PRIVATE
     GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPX_YCB_DIR="${PROJECT_SOURCE_DIR}/data/ycb"
     GRASPX_EXE="$<TARGET_FILE:graspx>")
+  if(folder STREQUAL "core")
+    target_compile_definitions(${target} PRIVATE GRASPX_CORE_LIBRARY="$<TARGET_FILE:graspx_core>")
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
 endforeach()

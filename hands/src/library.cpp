@@ -18,6 +18,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <nlohmann/json.hpp>
 
+#include "graspx/core/data_dir.h"
 #include "graspx/hands/grasp_mapping.h"
 
 namespace graspx::hands {
@@ -549,12 +550,6 @@ HandModel LoadDescription(const std::string& json_path) {
   }
 }
 
-std::string DataDir() {
-  const char* env = std::getenv("GRASPX_DATA_DIR");
-  if (env && *env) return env;
-  return GRASPX_SOURCE_DATA_DIR;
-}
-
 }  // namespace
 
 const std::vector<std::string>& BuiltinHandNames() {
@@ -563,7 +558,7 @@ const std::vector<std::string>& BuiltinHandNames() {
 }
 
 std::string BuiltinHandPath(const std::string& name) {
-  return (fs::path(DataDir()) / "hands" / "models" / name / (name + ".hand.json")).string();
+  return (core::DataDir() / "hands" / "models" / name / (name + ".hand.json")).string();
 }
 
 HandModel LoadHand(const std::string& name_or_path) {

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspx/core/data_dir.h"
+
 namespace graspx::objects {
 namespace {
 
@@ -204,12 +206,7 @@ Object LoadMeshObject(const fs::path& path, double scale_to_m, const std::string
 
 }  // namespace
 
-fs::path BuiltinModelDir() {
-  if (const char* env = std::getenv("GRASPX_DATA_DIR"); env != nullptr && *env != '\0') {
-    return fs::path(env) / "objects" / "models";
-  }
-  return fs::path(GRASPX_SOURCE_DATA_DIR) / "objects" / "models";
-}
+fs::path BuiltinModelDir() { return core::DataDir() / "objects" / "models"; }
 
 std::vector<std::string> BuiltinObjectNames() {
   std::vector<std::string> names;

@@ -5,7 +5,7 @@
 /// A hand is a URDF plus a `.hand.json` description (see docs/hands.md).
 /// Built-in hands live in `<data dir>/hands/models/<name>/<name>.hand.json`,
 /// where the data dir is the environment variable GRASPX_DATA_DIR if set,
-/// else the source tree (GRASPX_SOURCE_DATA_DIR).
+/// else the installed or source tree's models (core/data_dir.h).
 
 #include <string>
 #include <vector>

@@ -3,7 +3,8 @@
 /// Built-in object library and loading objects by name or path.
 ///
 /// Built-in objects are data: `<data dir>/objects/models/<name>.json`, where
-/// the data dir is $GRASPX_DATA_DIR if set, else the source tree. The JSON
+/// the data dir is $GRASPX_DATA_DIR if set, else the installed or source
+/// tree's models (core/data_dir.h). The JSON
 /// schema (object descriptions) is documented in docs/objects.md.
 
 #include <filesystem>
