@@ -6,6 +6,9 @@ foreach(src ${bench_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE benchmark::benchmark graspx::objects graspx::hands
                         graspx::planner graspx::dynamics graspx::database graspx_cli)
+  if(name STREQUAL "fcl_distance_bench")
+    target_link_libraries(${name} PRIVATE fcl)  # FCL itself, against graspx's GJK
+  endif()
   target_compile_options(${name} PRIVATE ${GRASPX_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -27,6 +27,9 @@ foreach(src ${test_sources})
     GRASPX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPX_YCB_DIR="${PROJECT_SOURCE_DIR}/data/ycb"
     GRASPX_EXE="$<TARGET_FILE:graspx>")
+  if(name STREQUAL "fcl_accuracy_test")
+    target_link_libraries(${target} PRIVATE fcl)  # FCL itself, against graspx's GJK
+  endif()
   if(folder STREQUAL "core")
     target_compile_definitions(${target} PRIVATE GRASPX_CORE_LIBRARY="$<TARGET_FILE:graspx_core>")
   endif()
