@@ -21,7 +21,6 @@ find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
-find_package(ccd)      # no version: the Debian config file rejects one
 find_package(fcl REQUIRED)
 find_package(urdfdom)  # no version, see above
 find_package(Qhull REQUIRED)

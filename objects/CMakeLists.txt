@@ -1,3 +1,3 @@
 graspx_add_library(objects
-  DEPS Eigen3::Eigen fcl
-  PRIVATE_DEPS graspx::core assimp::assimp nlohmann_json::nlohmann_json Qhull::qhull_r)
+  DEPS Eigen3::Eigen
+  PRIVATE_DEPS graspx::core fcl assimp::assimp nlohmann_json::nlohmann_json Qhull::qhull_r)

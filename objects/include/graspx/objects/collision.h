@@ -1,7 +1,10 @@
 #pragma once
 /// @file
-/// FCL collision geometry of an Object. FCL is only forward-declared here;
-/// include <fcl/...> in the .cpp files that call fcl::collide/distance.
+/// FCL collision geometry of an Object. FCL is only forward-declared here
+/// and is a private dependency of graspx::objects: code that calls
+/// fcl::collide on these parts includes <fcl/...> and links FCL itself.
+/// Use FCL for boolean collision tests only, never for distances that must
+/// not be over-estimated (docs/dependencies.md).
 
 #include <memory>
 #include <vector>

@@ -9,7 +9,7 @@
 /// on it), H hand base frame, P palm frame (+z_P = approach direction), L link
 /// frames. Lengths in metres, angles in radians.
 ///
-/// Motion is advanced conservatively on exact distances (fcl::distance), so
+/// Motion is advanced conservatively on certified distances (graspx's GJK), so
 /// nothing tunnels and nothing penetrates: a translation by delta moves every
 /// hand point by delta; a joint rotation by dq moves a point of a downstream
 /// link by at most dq times a precomputed bound on its distance from the
@@ -83,11 +83,11 @@ struct GraspOutcome {
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();           ///< final hand base pose
   Eigen::Isometry3d X_OH_pregrasp = Eigen::Isometry3d::Identity();  ///< where the approach starts
   double approach_travel = 0.0;  ///< distance moved along the approach (m)
-  int distance_queries = 0;      ///< fcl::distance calls (diagnostic)
+  int distance_queries = 0;      ///< distance queries (diagnostic)
 };
 
 namespace internal {
-struct SimulatorData;  // FCL geometry, defined in grasp_simulator.cpp
+struct SimulatorData;  // collision geometry, defined in grasp_simulator.cpp
 }
 
 /// A kinematic grasp simulator for one object and one hand (a constant model:
