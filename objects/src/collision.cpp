@@ -11,6 +11,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
 
 #include "collision_cache.h"
 #include "graspx/objects/object.h"
@@ -88,6 +89,39 @@ std::vector<CollisionPart> MakeCollisionParts(const Object& object) {
     parts.push_back({g, X_OP});
   }
   return parts;
+}
+
+namespace {
+
+bool PartsCollide(const std::vector<CollisionPart>& a, const Eigen::Isometry3d& X_WA,
+                  const std::vector<CollisionPart>& b, const Eigen::Isometry3d& X_WB) {
+  for (const CollisionPart& pa : a) {
+    const fcl::CollisionObjectd oa(pa.geometry, X_WA * pa.X_OP);
+    for (const CollisionPart& pb : b) {
+      const fcl::CollisionObjectd ob(pb.geometry, X_WB * pb.X_OP);
+      fcl::CollisionRequestd request;  // boolean: the first contact answers
+      fcl::CollisionResultd result;
+      if (fcl::collide(&oa, &ob, request, result) > 0) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool ObjectsIntersect(const Object& a, const Eigen::Isometry3d& X_WA, const Object& b,
+                      const Eigen::Isometry3d& X_WB) {
+  return PartsCollide(a.collision_parts(), X_WA, b.collision_parts(), X_WB);
+}
+
+bool ObjectIntersectsBox(const Object& a, const Eigen::Isometry3d& X_WA,
+                         const Eigen::Vector3d& size_B, const Eigen::Isometry3d& X_WB) {
+  if (!(size_B.minCoeff() > 0) || !size_B.allFinite()) {
+    throw std::invalid_argument("ObjectIntersectsBox: box size must be positive and finite");
+  }
+  auto box = std::make_shared<fcl::Boxd>(size_B.x(), size_B.y(), size_B.z());
+  box->computeLocalAABB();
+  return PartsCollide(a.collision_parts(), X_WA, {{box, Eigen::Isometry3d::Identity()}}, X_WB);
 }
 
 const std::vector<CollisionPart>& Object::collision_parts() const {

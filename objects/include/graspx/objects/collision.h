@@ -33,4 +33,18 @@ struct CollisionPart {
 /// Object::collision_parts(), which builds them once and caches them.
 std::vector<CollisionPart> MakeCollisionParts(const Object& object);
 
+/// Boolean collision of two placed objects (fcl::collide on their cached
+/// collision parts; W is any common frame): true when they touch or
+/// interpenetrate. Primitive parts are solids; a mesh object's part is its
+/// surface, so a shape entirely inside a closed mesh without touching its
+/// surface is not reported. Mesh against mesh is exact triangle against
+/// triangle (OBBRSS trees), which graspx's distance code does not do.
+bool ObjectsIntersect(const Object& a, const Eigen::Isometry3d& X_WA, const Object& b,
+                      const Eigen::Isometry3d& X_WB);
+
+/// As ObjectsIntersect, for an object and a solid box of full extents
+/// `size_B` (m) whose centre frame B is at X_WB.
+bool ObjectIntersectsBox(const Object& a, const Eigen::Isometry3d& X_WA,
+                         const Eigen::Vector3d& size_B, const Eigen::Isometry3d& X_WB);
+
 }  // namespace graspx::objects
