@@ -27,6 +27,7 @@
 #include "graspx/hands/grasp_mapping.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/hands/library.h"
+#include "graspx/objects/collision.h"
 #include "graspx/objects/library.h"
 #include "graspx/planner/scene.h"
 
@@ -49,6 +50,27 @@ struct QueryOptions {
   bool all = false;
   bool json = false;
 };
+
+/// Scene objects cannot interpenetrate each other or an obstacle: one warning
+/// per such pair (FCL's boolean collision, objects/collision.h); the query
+/// still runs, on the scene as given.
+void WarnOverlaps(const std::string& file, const planner::Scene& scene) {
+  const auto& objs = scene.objects;
+  auto name = [&](std::size_t i) { return "objects[" + std::to_string(i) + "] " + objs[i].name; };
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    for (std::size_t j = i + 1; j < objs.size(); ++j) {
+      if (objects::ObjectsIntersect(objs[i].object, objs[i].X_WO, objs[j].object, objs[j].X_WO)) {
+        Warn(file + ": " + name(i) + " intersects " + name(j));
+      }
+    }
+    for (std::size_t k = 0; k < scene.boxes.size(); ++k) {
+      if (objects::ObjectIntersectsBox(objs[i].object, objs[i].X_WO, scene.boxes[k].size,
+                                       scene.boxes[k].X_WB)) {
+        Warn(file + ": " + name(i) + " intersects obstacles[" + std::to_string(k) + "]");
+      }
+    }
+  }
+}
 
 /// A parsed scene file.
 struct SceneFile {
@@ -206,6 +228,7 @@ class SceneParser {
       if (!(reach.reach > 0)) Fail("robot.reach", "expected a positive length (m)");
       scene.robot = reach;
     }
+    WarnOverlaps(file_, scene);
     return out;
   }
 

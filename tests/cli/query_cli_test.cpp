@@ -162,6 +162,29 @@ TEST_F(QueryCli, WallBesideTheTarget) {
   EXPECT_EQ(free["grasps"].size(), free["candidates"].get<std::size_t>());
 }
 
+TEST_F(QueryCli, InterpenetratingObjectsAndObstaclesWarn) {
+  // The rice box spans |y| <= 0.06 at (0.6, 0); the mug (r 40 mm) at y 0.08
+  // and a wall at x 0.62 cut into it; the orange at y -0.3 touches nothing.
+  json scene = Scene(0.6, 0.0, 0.0);
+  scene["objects"].push_back({{"name", "mug"}, {"pose", {0.6, 0.08, 0.0}}});
+  scene["objects"].push_back({{"name", "orange"}, {"pose", {0.6, -0.3, 0.0}}});
+  scene["obstacles"] = {{{"box", {0.02, 0.3, 0.3}}, {"position", {0.62, -0.1, 0.15}}}};
+  const auto r = Query(scene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("scene.json: objects[0] rice_box intersects objects[1] mug"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("scene.json: objects[0] rice_box intersects obstacles[0]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("orange"), std::string::npos) << r.err;
+  scene["objects"][1]["pose"] = {0.6, 0.2, 0.0};
+  scene["obstacles"][0]["position"] = {0.8, -0.1, 0.15};
+  const auto clear = Query(scene);
+  ASSERT_EQ(clear.exit_code, 0) << clear.err;
+  EXPECT_EQ(clear.err.find("intersects"), std::string::npos) << clear.err;
+}
+
 TEST_F(QueryCli, ObjectsWithoutRowsAreObstacles) {
   json scene = Scene(0.6, 0.0, 0.0);
   scene["objects"].push_back({{"name", "mug"}, {"pose", {0.6, 0.13, 0.0}}});
