@@ -37,15 +37,14 @@ file(RELATIVE_PATH _graspx_bin_to_lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTA
 set(CMAKE_INSTALL_RPATH "$ORIGIN/${_graspx_bin_to_lib}")
 
 # find_dependency() arguments of the external packages whose targets may be
-# public DEPS, by the target's namespace (or name).
+# public DEPS, by the target's namespace (or name): those that public headers
+# use (nlohmann_json: for the JSON documents of the use-case library). Add a
+# package here only when a public header needs it.
 function(graspx_external_package dep out)
   string(REGEX REPLACE "::.*" "" ns "${dep}")
   set(known_Eigen3 "Eigen3 NO_MODULE")
   set(known_nlohmann_json "nlohmann_json")
   set(known_Threads "Threads")
-  set(known_assimp "assimp")
-  set(known_SQLite "SQLite3")
-  set(known_CLI11 "CLI11")
   if(NOT DEFINED known_${ns})
     message(FATAL_ERROR "graspx_add_library: public dependency '${dep}' has no entry in "
                         "graspx_external_package (cmake/graspx.cmake): add the package that "
