@@ -1,6 +1,8 @@
-# The bottom library: the data dir lookup (more of what every library uses
-# lands here: issue 10).
-graspx_add_library(core)
+# The bottom library: the input-error type, the JSON field reader, the atomic
+# file writer and the data dir lookup every other library uses. Standard
+# library, nlohmann_json and libdl only.
+graspx_add_library(core
+  DEPS nlohmann_json::nlohmann_json)
 
 # The data dir lookup (data_dir.h) is the only file compiled with the source
 # and build paths and the install layout.

@@ -8,7 +8,7 @@ foreach(src ${test_sources})
   get_filename_component(folder ${dir} NAME)
   set(target ${folder}_${name})
   add_executable(${target} ${src})
-  target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main graspx::core)
   if(folder STREQUAL "cli")
     # The CLI tests read the databases they build with sqlite3.
     target_link_libraries(${target} PRIVATE graspx_cli SQLite::SQLite3)

@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers for the test suite: run the graspx executable, make scratch
-// files, find the repository's YCB meshes.
+// files, find the repository's YCB meshes, check input errors.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +11,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <typeinfo>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "graspx/core/input_error.h"
 
 namespace graspx::test {
 
@@ -76,4 +82,34 @@ inline RunResult RunGraspx(const std::string& args) {
 /// README.md): <object>/<ycb id>_google_16k_textured.obj.
 inline std::filesystem::path YcbDir() { return GRASPX_YCB_DIR; }
 
+/// Checks that `message` contains every one of `needles` (the parts of
+/// EXPECT_INPUT_ERROR's check that are not macro work).
+inline ::testing::AssertionResult MessageContains(const std::string& message,
+                                                  const std::vector<std::string>& needles) {
+  for (const std::string& n : needles) {
+    if (message.find(n) == std::string::npos) {
+      return ::testing::AssertionFailure() << "message \"" << message << "\" lacks \"" << n << "\"";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace graspx::test
+
+/// EXPECT_INPUT_ERROR(statement, "substring", ...): `statement` throws
+/// graspx::core::InputError whose message contains every substring. Any other
+/// exception, or none, fails the test.
+#define EXPECT_INPUT_ERROR(statement, ...)                                                       \
+  do {                                                                                           \
+    try {                                                                                        \
+      statement;                                                                                 \
+      ADD_FAILURE() << "expected graspx::core::InputError from: " #statement;                    \
+    } catch (const ::graspx::core::InputError& graspx_input_error_) {                            \
+      EXPECT_TRUE(::graspx::test::MessageContains(graspx_input_error_.what(),                    \
+                                                  std::vector<std::string>{__VA_ARGS__}))        \
+          << "from: " #statement;                                                                \
+    } catch (const std::exception& graspx_other_error_) {                                        \
+      ADD_FAILURE() << "expected graspx::core::InputError from: " #statement ", got "            \
+                    << typeid(graspx_other_error_).name() << ": " << graspx_other_error_.what(); \
+    }                                                                                            \
+  } while (false)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspx/cli/command.h"
+#include "graspx/core/input_error.h"
 
 namespace {
 
@@ -21,9 +22,10 @@ int Error(const std::string& message, int code) {
 
 int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
-  CLI::App app{"graspx: grasp-experience planning (objects, hands, kinematic and dynamic grasp "
-               "simulation, wrench-space quality, SQLite experience database)",
-               "graspx"};
+  CLI::App app{
+      "graspx: grasp-experience planning (objects, hands, kinematic and dynamic grasp "
+      "simulation, wrench-space quality, SQLite experience database)",
+      "graspx"};
   app.set_version_flag("--version", GRASPX_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
@@ -56,7 +58,9 @@ int main(int argc, char** argv) {
       if (it != runners.end()) return it->second();
     }
     return Error("no command given (see graspx --help)", 2);
-  } catch (const std::invalid_argument& e) {
+  } catch (const graspx::core::InputError& e) {
+    return Error(e.what(), 2);
+  } catch (const std::invalid_argument& e) {  // until every library throws InputError
     return Error(e.what(), 2);
   } catch (const nlohmann::json::exception& e) {
     return Error(std::string("invalid JSON: ") + e.what(), 2);
