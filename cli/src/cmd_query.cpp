@@ -23,6 +23,7 @@
 
 #include "graspx/cli/command.h"
 #include "graspx/cli/common.h"
+#include "graspx/core/input_error.h"
 #include "graspx/database/experience_db.h"
 #include "graspx/hands/grasp_mapping.h"
 #include "graspx/hands/kinematics.h"
@@ -170,7 +171,9 @@ class SceneParser {
             return LoadObjectArg(path.string(), model, units);
           }
           return LoadObjectArg(name, model, units);
-        } catch (const std::invalid_argument& e) {
+        } catch (const core::InputError& e) {
+          Fail(field, e.what());
+        } catch (const std::invalid_argument& e) {  // mesh loading, until it throws InputError
           Fail(field, e.what());
         }
       }();
@@ -355,7 +358,7 @@ Runner SetupQuery(CLI::App& app) {
     if (sf.hand) {
       try {
         hand_models.push_back(hands::LoadHand(*sf.hand));
-      } catch (const std::invalid_argument& e) {
+      } catch (const core::InputError& e) {
         throw std::invalid_argument(opt->scene + ": hand: " + e.what());
       }
     } else {
@@ -374,7 +377,7 @@ Runner SetupQuery(CLI::App& app) {
       } else if (sf.grasp) {
         try {
           types.push_back(&hand.FindGraspType(*sf.grasp));
-        } catch (const std::invalid_argument& e) {
+        } catch (const core::InputError& e) {
           throw std::invalid_argument(opt->scene + ": grasp: " + e.what());
         }
       } else {

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "graspx/core/input_error.h"
 #include "graspx/hands/library.h"
 
 namespace graspx::hands {
@@ -37,15 +38,15 @@ std::string CanonicalHumanGrasp(const std::string& human) {
     if (Normalize(name) == key) return name;
   std::string valid;
   for (const std::string& name : HumanGraspNames()) valid += (valid.empty() ? "" : ", ") + name;
-  throw std::invalid_argument("unknown human grasp '" + human + "' (valid: " + valid + ")");
+  throw core::InputError("unknown human grasp '" + human + "' (valid: " + valid + ")");
 }
 
 MappedGrasp MapHumanGrasp(const std::string& human, const HandModel& hand) {
   const std::string canonical = CanonicalHumanGrasp(human);
   auto it = hand.human_grasps().find(canonical);
   if (it == hand.human_grasps().end())
-    throw std::invalid_argument("hand '" + hand.name() + "' has no mapping for human grasp '" +
-                                canonical + "'");
+    throw core::InputError("hand '" + hand.name() + "' has no mapping for human grasp '" +
+                           canonical + "'");
   const GraspType& grasp = hand.FindGraspType(it->second);
   return MappedGrasp{canonical, hand.name(), grasp.name, grasp.kind};
 }

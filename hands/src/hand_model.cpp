@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "graspx/core/input_error.h"
+
 namespace graspx::hands {
 namespace {
 
@@ -25,8 +27,8 @@ int FindByName(const std::vector<T>& items, const std::string& name, const std::
     if (items[i].name == name) return static_cast<int>(i);
   std::vector<std::string> names;
   for (const T& item : items) names.push_back(item.name);
-  throw std::invalid_argument("hand '" + hand + "' has no " + what + " '" + name +
-                              "' (valid: " + JoinNames(names) + ")");
+  throw core::InputError("hand '" + hand + "' has no " + what + " '" + name +
+                         "' (valid: " + JoinNames(names) + ")");
 }
 
 bool IsFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
@@ -156,8 +158,8 @@ const GraspType& HandModel::FindGraspType(const std::string& name) const {
     if (g.name == name) return g;
   std::vector<std::string> names;
   for (const GraspType& g : data_.grasp_types) names.push_back(g.name);
-  throw std::invalid_argument("unknown grasp type '" + name + "' for hand '" + data_.name +
-                              "' (valid: " + JoinNames(names) + ")");
+  throw core::InputError("unknown grasp type '" + name + "' for hand '" + data_.name +
+                         "' (valid: " + JoinNames(names) + ")");
 }
 
 Eigen::VectorXd HandModel::dof_lower() const {

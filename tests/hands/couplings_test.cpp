@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/hands/library.h"
 
@@ -137,15 +138,7 @@ TEST(GraspTypes, BuiltinHandsHaveTheDocumentedTypes) {
   for (const auto& g : robonaut.grasp_types()) names.push_back(g.name);
   EXPECT_EQ(names, (std::vector<std::string>{"thumb_wrap", "wrap", "platform", "four_finger_thumb",
                                              "precision_disc"}));
-  try {
-    robonaut.FindGraspType("pinch");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("pinch"), std::string::npos);
-    EXPECT_NE(msg.find("robonaut"), std::string::npos);
-    EXPECT_NE(msg.find("thumb_wrap"), std::string::npos);
-  }
+  EXPECT_INPUT_ERROR(robonaut.FindGraspType("pinch"), "pinch", "robonaut", "thumb_wrap");
 }
 
 TEST(GraspTypes, OpposedThumbPreshapesPutThumbInFrontOfPalm) {

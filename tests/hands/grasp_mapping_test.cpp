@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
 #include "graspx/hands/library.h"
 
 namespace graspx::hands {
@@ -70,21 +71,10 @@ TEST(GraspMapping, AcceptsCaseInsensitiveAndUnderscoreForms) {
 }
 
 TEST(GraspMapping, UnknownNamesThrow) {
-  try {
-    MapHumanGrasp("karate chop", "barrett");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("karate chop"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("Large Diameter"), std::string::npos);
-  }
-  try {
-    MapHumanGrasp("large_diameter", "shadow");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("shadow"), std::string::npos);
-  }
-  EXPECT_THROW(CanonicalHumanGrasp(""), std::invalid_argument);
-  EXPECT_THROW(CanonicalHumanGrasp("largediameter"), std::invalid_argument);
+  EXPECT_INPUT_ERROR(MapHumanGrasp("karate chop", "barrett"), "karate chop", "Large Diameter");
+  EXPECT_INPUT_ERROR(MapHumanGrasp("large_diameter", "shadow"), "shadow");
+  EXPECT_INPUT_ERROR(CanonicalHumanGrasp(""), "unknown human grasp");
+  EXPECT_INPUT_ERROR(CanonicalHumanGrasp("largediameter"), "largediameter");
 }
 
 }  // namespace

@@ -24,19 +24,6 @@ fs::path ModelDir(const std::string& hand) {
   return fs::path(GRASPX_SOURCE_DIR) / "hands" / "models" / hand;
 }
 
-/// Expects `f` to throw std::invalid_argument whose message contains every
-/// one of `parts`.
-void ExpectInvalid(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-          << "'" << p << "' not in: " << e.what();
-  }
-}
-
 /// A scratch copy of a built-in hand whose description can be edited.
 struct HandCopy {
   ScratchDir dir;
@@ -142,118 +129,117 @@ TEST(Library, FixedJointsAreMerged) {
   EXPECT_NEAR(palm.p_LLcm.z(), (0.50573 * 0.04 + 0.1 * 0.2) / 0.60573, 1e-12);
   ASSERT_EQ(palm.collision.size(), 3u);
   EXPECT_NEAR(palm.collision[2].X_LS.translation().z(), 0.2, 1e-12);
-  EXPECT_THROW(hand.FindLink("palm_plate"), std::invalid_argument);
+  EXPECT_INPUT_ERROR(hand.FindLink("palm_plate"), "palm_plate");
 }
 
 TEST(Library, UnknownHand) {
-  ExpectInvalid([] { LoadHand("shadow"); }, {"shadow", "barrett", "robonaut"});
-  ExpectInvalid([] { BuiltinHand("shadow"); }, {"shadow"});
-  ExpectInvalid([] { LoadHand("/no/such/dir/x.hand.json"); }, {"/no/such/dir/x.hand.json"});
+  EXPECT_INPUT_ERROR(LoadHand("shadow"), "shadow", "barrett", "robonaut");
+  EXPECT_INPUT_ERROR(BuiltinHand("shadow"), "shadow");
+  EXPECT_INPUT_ERROR(LoadHand("/no/such/dir/x.hand.json"), "/no/such/dir/x.hand.json");
 }
 
 TEST(Library, MalformedJson) {
   HandCopy copy("barrett");
   WriteFile(copy.json_path, "{\"name\": \"barrett\", ");
-  ExpectInvalid([&] { LoadHand(copy.json_path.string()); },
-                {copy.json_path.string(), "malformed JSON"});
+  EXPECT_INPUT_ERROR(LoadHand(copy.json_path.string()), copy.json_path.string(), "malformed JSON");
   WriteFile(copy.json_path, "[1, 2]");
-  ExpectInvalid([&] { LoadHand(copy.json_path.string()); }, {copy.json_path.string()});
+  EXPECT_INPUT_ERROR(LoadHand(copy.json_path.string()), copy.json_path.string());
 }
 
 TEST(Library, MalformedUrdf) {
   HandCopy copy("barrett");
   WriteFile(copy.dir / "barrett.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
-  ExpectInvalid([&] { copy.Load(); }, {"barrett.urdf", "malformed URDF"});
+  EXPECT_INPUT_ERROR(copy.Load(), "barrett.urdf", "malformed URDF");
   // Well-formed XML but a prismatic joint.
   WriteFile(copy.dir / "barrett.urdf",
             "<robot name=\"x\"><link name=\"a\"/><link name=\"b\"/><joint name=\"s\" "
             "type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"0\" "
             "upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>");
-  ExpectInvalid([&] { copy.Load(); }, {"barrett.urdf", "'s'", "revolute"});
+  EXPECT_INPUT_ERROR(copy.Load(), "barrett.urdf", "'s'", "revolute");
 }
 
 TEST(Library, MissingUrdf) {
   HandCopy copy("barrett");
   fs::remove(copy.dir / "barrett.urdf");
-  ExpectInvalid([&] { copy.Load(); }, {copy.json_path.string(), "urdf", "barrett.urdf"});
+  EXPECT_INPUT_ERROR(copy.Load(), copy.json_path.string(), "urdf", "barrett.urdf");
   copy.doc.erase("urdf");
-  ExpectInvalid([&] { copy.Load(); }, {"'urdf'", "missing"});
+  EXPECT_INPUT_ERROR(copy.Load(), "urdf: missing");
 }
 
 TEST(Library, InconsistentDescriptions) {
   {
     HandCopy copy("barrett");
     copy.doc["dofs"][1]["joints"][1]["joint"] = "f1_nope";
-    ExpectInvalid([&] { copy.Load(); }, {"dofs[1].joints[1].joint", "f1_nope"});
+    EXPECT_INPUT_ERROR(copy.Load(), "dofs[1].joints[1].joint", "f1_nope");
   }
   {
     HandCopy copy("barrett");
     copy.doc["grasp_types"][0]["preshape"] = {0.0, 0.0, 0.0};
-    ExpectInvalid([&] { copy.Load(); }, {"grasp_types[0].preshape", "3 values", "4 DOFs"});
+    EXPECT_INPUT_ERROR(copy.Load(), "grasp_types[0].preshape", "3 values", "4 DOFs");
   }
   {
     HandCopy copy("barrett");
     copy.doc["grasp_types"][1]["closing_speed"].erase("f2");
-    ExpectInvalid([&] { copy.Load(); }, {"grasp_types[1].closing_speed", "f2"});
+    EXPECT_INPUT_ERROR(copy.Load(), "grasp_types[1].closing_speed", "f2");
   }
   {
     HandCopy copy("barrett");
     copy.doc["grasp_types"][2]["preshape"]["spread"] = 4.0;
-    ExpectInvalid([&] { copy.Load(); }, {"grasp_types[2].preshape.spread", "limits"});
+    EXPECT_INPUT_ERROR(copy.Load(), "grasp_types[2].preshape.spread", "limits");
   }
   {
     HandCopy copy("barrett");
     copy.doc["tactile_sensors"][0]["link"] = "wrist";
-    ExpectInvalid([&] { copy.Load(); }, {"tactile_sensors[0].link", "wrist"});
+    EXPECT_INPUT_ERROR(copy.Load(), "tactile_sensors[0].link", "wrist");
   }
   {
     HandCopy copy("barrett");
     copy.doc["grasp_types"][0]["kind"] = "strong";
-    ExpectInvalid([&] { copy.Load(); }, {"grasp_types[0].kind", "strong"});
+    EXPECT_INPUT_ERROR(copy.Load(), "grasp_types[0].kind", "strong");
   }
   {
     HandCopy copy("barrett");
     copy.doc["human_grasps"]["Large Diameter"] = "fist";
-    ExpectInvalid([&] { copy.Load(); }, {"human_grasps", "fist"});
+    EXPECT_INPUT_ERROR(copy.Load(), "human_grasps", "fist");
   }
   {
     HandCopy copy("barrett");
     copy.doc["human_grasps"]["Claw"] = "wrap";
-    ExpectInvalid([&] { copy.Load(); }, {"human_grasps.Claw", "unknown human grasp"});
+    EXPECT_INPUT_ERROR(copy.Load(), "human_grasps.Claw", "unknown human grasp");
   }
   {
     // A joint driven by no DOF.
     HandCopy copy("barrett");
     copy.doc["dofs"][0]["joints"].erase(1);
-    ExpectInvalid([&] { copy.Load(); }, {"f2_spread", "no DOF"});
+    EXPECT_INPUT_ERROR(copy.Load(), "f2_spread", "no DOF");
   }
   {
     // A joint driven by two DOFs.
     HandCopy copy("barrett");
     copy.doc["dofs"][2]["joints"][0]["joint"] = "f1_prox";
-    ExpectInvalid([&] { copy.Load(); }, {"dofs[2].joints[0].joint", "f1_prox", "two DOFs"});
+    EXPECT_INPUT_ERROR(copy.Load(), "dofs[2].joints[0].joint", "f1_prox", "two DOFs");
   }
   {
     // A breakaway DOF without a distal joint.
     HandCopy copy("barrett");
     copy.doc["dofs"][3]["joints"].erase(1);
-    ExpectInvalid([&] { copy.Load(); }, {"dofs[3].joints", "breakaway"});
+    EXPECT_INPUT_ERROR(copy.Load(), "dofs[3].joints", "breakaway");
   }
   {
     HandCopy copy("barrett");
     copy.doc["collision_capsules"][0]["radius"] = -1;
-    ExpectInvalid([&] { copy.Load(); }, {"collision_capsules[0]", "radius"});
+    EXPECT_INPUT_ERROR(copy.Load(), "collision_capsules[0]", "radius");
   }
   {
     HandCopy copy("robonaut");
     copy.doc["dofs"][0]["joints"][0].erase("joint");
-    ExpectInvalid([&] { copy.Load(); }, {"dofs[0].joints[0].joint", "missing"});
+    EXPECT_INPUT_ERROR(copy.Load(), "dofs[0].joints[0].joint", "missing");
   }
 }
 
 TEST(Library, MutatedDescriptionsNeverThrowAnythingElse) {
   // Replace every value of both descriptions in turn by values of the wrong
-  // type or range: loading either succeeds or throws std::invalid_argument.
+  // type or range: loading either succeeds or throws core::InputError.
   for (const std::string& hand : BuiltinHandNames()) {
     HandCopy copy(hand);
     const nlohmann::json original = copy.doc;
@@ -272,7 +258,7 @@ TEST(Library, MutatedDescriptionsNeverThrowAnythingElse) {
         try {
           copy.Load();
           ++loaded;
-        } catch (const std::invalid_argument&) {
+        } catch (const core::InputError&) {
           ++rejected;
         } catch (const std::exception& e) {
           ADD_FAILURE() << hand << " " << it.key() << " = " << r.dump() << ": " << e.what();
@@ -284,7 +270,7 @@ TEST(Library, MutatedDescriptionsNeverThrowAnythingElse) {
   }
 }
 
-TEST(Library, TruncatedOrEditedUrdfIsInvalidArgument) {
+TEST(Library, TruncatedOrEditedUrdfIsAnInputError) {
   HandCopy copy("robonaut");
   const std::string urdf = ReadFile(copy.dir / "robonaut.urdf");
   std::vector<std::string> variants;
@@ -304,7 +290,7 @@ TEST(Library, TruncatedOrEditedUrdfIsInvalidArgument) {
     WriteFile(copy.dir / "robonaut.urdf", v);
     try {
       LoadHand(copy.json_path.string());
-    } catch (const std::invalid_argument& e) {
+    } catch (const core::InputError& e) {
       ++rejected;
       EXPECT_NE(std::string(e.what()).find("robonaut"), std::string::npos) << e.what();
     }
@@ -325,9 +311,9 @@ TEST(HandModel, ConstructorValidates) {
   EXPECT_THROW(HandModel{data}, std::invalid_argument);
   data = BuiltinHand("barrett").data();
   EXPECT_NO_THROW(HandModel{data});
-  ExpectInvalid([&] { BuiltinHand("barrett").FindLink("thumb"); }, {"thumb", "palm"});
-  ExpectInvalid([&] { BuiltinHand("barrett").FindJoint("j99"); }, {"j99"});
-  ExpectInvalid([&] { BuiltinHand("barrett").FindDof("f4"); }, {"f4", "spread"});
+  EXPECT_INPUT_ERROR(BuiltinHand("barrett").FindLink("thumb"), "thumb", "palm");
+  EXPECT_INPUT_ERROR(BuiltinHand("barrett").FindJoint("j99"), "j99");
+  EXPECT_INPUT_ERROR(BuiltinHand("barrett").FindDof("f4"), "f4", "spread");
 }
 
 }  // namespace

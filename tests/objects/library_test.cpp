@@ -40,7 +40,7 @@ TEST(LibraryTest, BuiltinNamesAndModels) {
   for (const auto& name : expected) {
     EXPECT_EQ(BuiltinModels(name), (std::vector<std::string>{"full", "primitive"}));
   }
-  EXPECT_THROW(BuiltinModels("teapot"), std::invalid_argument);
+  EXPECT_INPUT_ERROR(BuiltinModels("teapot"), "teapot");
 }
 
 TEST(LibraryTest, BuiltinObjectsAreRealisticAndRestOnTheTable) {
@@ -113,7 +113,7 @@ TEST(LibraryTest, UnknownNamesModelsAndFilesAreReported) {
   auto message = [](auto&& f) {
     try {
       f();
-    } catch (const std::invalid_argument& e) {
+    } catch (const core::InputError& e) {
       return std::string(e.what());
     }
     return std::string("<no exception>");
@@ -139,7 +139,7 @@ TEST(LibraryTest, MeshFilesAndUnits) {
   EXPECT_GT(o.max_radius(), 0.036);
   EXPECT_LT(o.max_radius(), 0.045);
   EXPECT_NO_THROW(LoadObject(orange.string(), "mesh"));
-  EXPECT_THROW(LoadObject(orange.string(), "primitive"), std::invalid_argument);
+  EXPECT_INPUT_ERROR(LoadObject(orange.string(), "primitive"), "unknown model 'primitive'");
   const Object big = LoadObject(orange.string(), "full", 1000.0);
   EXPECT_NEAR(big.mass_properties().volume, 1e9 * o.mass_properties().volume,
               1e-6 * big.mass_properties().volume);
@@ -152,7 +152,7 @@ class DescriptionTest : public ::testing::Test {
     WriteFile(dir_ / "d.json", json);
     try {
       LoadObject((dir_ / "d.json").string(), model);
-    } catch (const std::invalid_argument& e) {
+    } catch (const core::InputError& e) {
       return e.what();
     }
     return "";
@@ -200,7 +200,8 @@ TEST_F(DescriptionTest, BadDescriptionsNameFileAndField) {
       {R"({"primitives": [{"radius": 1}]})", "primitives[0].type"},
       {R"({"primitives": [{"type": "box", "size": [1, -1, 1]}]})", "primitives[0].size[1]"},
       {R"({"primitives": [{"type": "box", "size": [1, 1]}]})", "primitives[0].size"},
-      {R"({"primitives": [{"type": "box", "size": [1, "a", 1]}]})", "primitives[0].size[1]"},
+      {R"({"primitives": [{"type": "box", "size": [1, "a", 1]}]})",
+       "primitives[0].size: expected 3"},
       {R"({"primitives": [{"type": "sphere", "radius": 0}]})", "primitives[0].radius"},
       {R"({"primitives": [{"type": "sphere", "radius": "big"}]})", "primitives[0].radius"},
       {R"({"primitives": [{"type": "cylinder", "radius": 1}]})", "primitives[0].length"},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <thread>
 
+#include "../test_util.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
 #include "graspx/objects/primitive.h"
@@ -273,10 +274,10 @@ TEST(GraspSimulatorBuiltins, EveryHandAndGraspTypeRunsOnEveryBuiltinObject) {
   }
 }
 
-TEST(GraspSimulatorBuiltins, UnknownGraspTypeIsInvalid) {
+TEST(GraspSimulatorBuiltins, UnknownGraspTypeIsAnInputError) {
   const objects::Object obj = objects::LoadObject("orange", "primitive");
   const GraspSimulator sim(obj, hands::BuiltinHand("barrett"));
-  EXPECT_THROW(sim.Simulate("no_such_grasp", Approach{}), std::invalid_argument);
+  EXPECT_INPUT_ERROR(sim.Simulate("no_such_grasp", Approach{}), "no_such_grasp", "barrett");
 }
 
 }  // namespace

@@ -25,11 +25,12 @@ const std::vector<std::string>& HumanGraspNames();
 
 /// Canonical form of a human grasp name: case-insensitive, '_' / '-' / ' '
 /// interchangeable ("large_diameter" -> "Large Diameter"). Throws
-/// std::invalid_argument naming `human` and listing the valid names.
+/// core::InputError naming `human` and listing the valid names.
 std::string CanonicalHumanGrasp(const std::string& human);
 
 /// Maps a human grasp onto a built-in hand (or a hand .hand.json path).
-/// Throws std::invalid_argument for an unknown human grasp or hand.
+/// Throws core::InputError for an unknown human grasp or hand, or a hand
+/// without a mapping for it.
 MappedGrasp MapHumanGrasp(const std::string& human, const std::string& hand);
 
 /// Same, with an already loaded hand.

@@ -159,7 +159,8 @@ class HandModel {
     std::string description_path;
   };
 
-  /// Validates and takes `data`. Throws std::invalid_argument on an
+  /// Validates and takes `data`. Throws std::invalid_argument (a caller's
+  /// error; LoadHand reports it as core::InputError naming the file) on an
   /// inconsistent model (bad indices, non-topological order, limits with
   /// lower > upper, coupling to an unknown joint, a joint driven by no DOF or
   /// by several, preshape/closing speed of the wrong length or out of range,
@@ -183,7 +184,8 @@ class HandModel {
   const Joint& joint(int i) const { return data_.joints.at(i); }
   const Dof& dof(int i) const { return data_.dofs.at(i); }
 
-  /// Index lookups; throw std::invalid_argument naming the unknown name.
+  /// Index lookups; throw core::InputError naming the unknown name and the
+  /// valid ones.
   int FindLink(const std::string& name) const;
   int FindJoint(const std::string& name) const;
   int FindDof(const std::string& name) const;
@@ -202,7 +204,7 @@ class HandModel {
   Eigen::Vector3d approach_P() const { return Eigen::Vector3d::UnitZ(); }
 
   const std::vector<GraspType>& grasp_types() const { return data_.grasp_types; }
-  /// Throws std::invalid_argument naming `name`, the hand and its valid types.
+  /// Throws core::InputError naming `name`, the hand and its valid types.
   const GraspType& FindGraspType(const std::string& name) const;
 
   const std::vector<Fingertip>& fingertips() const { return data_.fingertips; }

@@ -19,7 +19,8 @@ const std::vector<std::string>& BuiltinHandNames();
 
 /// Loads a built-in hand by name, or a `.hand.json` file by path (its
 /// "urdf" field is relative to the JSON file's directory). Throws
-/// std::invalid_argument naming the file and field for a missing file,
+/// core::InputError naming the file and field ("<file>: <field>: <what>")
+/// for a missing file,
 /// malformed JSON or URDF, or an inconsistent description (unknown joint or
 /// link names, preshape of the wrong length, ...), and for an unknown hand
 /// name (listing the built-in names).

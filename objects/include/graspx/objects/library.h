@@ -22,7 +22,7 @@ std::filesystem::path BuiltinModelDir();
 std::vector<std::string> BuiltinObjectNames();
 
 /// Models of a built-in object ("full", "primitive").
-/// @throws std::invalid_argument for an unknown name.
+/// @throws core::InputError for an unknown name.
 std::vector<std::string> BuiltinModels(const std::string& name);
 
 /// Loads an object: a built-in name, a mesh file path (any assimp format,
@@ -31,17 +31,20 @@ std::vector<std::string> BuiltinModels(const std::string& name);
 /// default; for a single-model description or a mesh file "full" and the
 /// file's own model name are accepted). `scale_to_m` scales mesh files and
 /// descriptions given without "units" (0.001 for millimetres).
-/// @throws std::invalid_argument naming the unknown name/model or missing,
-///   unreadable or malformed file (and the field at fault).
+/// @throws core::InputError naming the unknown name/model or missing,
+///   unreadable or malformed file (and the field at fault, as
+///   "<file>: <field>: <what>"); std::invalid_argument when `scale_to_m` is
+///   not finite and > 0.
 Object LoadObject(const std::string& name_or_path, const std::string& model = "full",
                   double scale_to_m = 1.0);
 
 /// Loads an object description JSON file (see docs/objects.md).
-/// @throws std::invalid_argument naming the file and field at fault.
+/// @throws core::InputError "<file>: <field>: <what>" naming the field at fault.
 Object LoadObjectDescription(const std::filesystem::path& path, const std::string& model = "full",
                              double scale_to_m = 1.0);
 
 /// Models listed in a description file ("full" only for single-model files).
+/// @throws core::InputError for a missing or malformed file.
 std::vector<std::string> DescriptionModels(const std::filesystem::path& path);
 
 }  // namespace graspx::objects

@@ -110,7 +110,7 @@ class GraspSimulator {
 
   /// Simulates one grasp of type `grasp_type` (a name of the hand's grasp
   /// types) from `approach`.
-  /// @throws std::invalid_argument for an unknown grasp type.
+  /// @throws core::InputError for an unknown grasp type.
   GraspOutcome Simulate(const std::string& grasp_type, const Approach& approach) const;
   /// As above with the grasp type already looked up.
   GraspOutcome Simulate(const hands::GraspType& grasp_type, const Approach& approach) const;
