@@ -22,6 +22,9 @@ class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
   explicit InputError(const char* message) : std::runtime_error(message) {}
+  /// Defined in the library, so that the type has one typeinfo that every
+  /// shared library and program catches.
+  ~InputError() override;
 
   /// The same error with `prefix` and ": " in front of the message, for a
   /// caller that knows more context (e.g. the scene file and field that named
