@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graspx/core/input_error.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
 #include "graspx/planner/grasp_simulator.h"
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
     std::cout << "object " << object.name() << " hand " << hand_name << " grasp " << grasp
               << "\nstatus " << graspx::planner::StatusName(outcome.status) << "\ncontacts "
               << outcome.contacts.size() << "\nepsilon_l1 " << outcome.quality.epsilon_l1 << "\n";
-  } catch (const std::invalid_argument& e) {
+  } catch (const graspx::core::InputError& e) {  // bad input: a name, a file, a value
     std::cerr << "graspx_consumer: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
