@@ -33,6 +33,7 @@ set(GRASPX_WARNINGS -Wall -Wextra)
 include(cmake/graspx.cmake)
 
 add_subdirectory(core)
+add_subdirectory(geometry)
 add_subdirectory(objects)
 add_subdirectory(hands)
 add_subdirectory(planner)

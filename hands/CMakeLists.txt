@@ -4,5 +4,5 @@ if(TARGET console_bridge::console_bridge)
   set(_graspx_hands_cb console_bridge::console_bridge)
 endif()
 graspx_add_library(hands
-  DEPS graspx::core Eigen3::Eigen
+  DEPS graspx::core graspx::geometry Eigen3::Eigen
   PRIVATE_DEPS urdfdom::urdfdom_model ${_graspx_hands_cb} nlohmann_json::nlohmann_json)

@@ -276,8 +276,8 @@ bool Better(const Candidate& a, const Candidate& b, bool robust) {
   return a.record.key < b.record.key;
 }
 
-objects::TriangleMesh BoxMesh(const planner::SceneBox& box) {
-  objects::TriangleMesh m;
+geometry::TriangleMesh BoxMesh(const planner::SceneBox& box) {
+  geometry::TriangleMesh m;
   const Eigen::Vector3d h = 0.5 * box.size;
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d p((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
@@ -571,7 +571,7 @@ Runner SetupQuery(CLI::App& app) {
     doc["target_pose"] = PoseJson(X_WO);
 
     if (!opt->export_path.empty()) {
-      objects::TriangleMesh mesh =
+      geometry::TriangleMesh mesh =
           TableMesh(X_WO.translation().x(), X_WO.translation().y(), scene.table_height);
       for (const auto& o : scene.objects) AppendMesh(&mesh, ObjectMesh(o.object, o.X_WO));
       for (const auto& b : scene.boxes) AppendMesh(&mesh, BoxMesh(b));

@@ -114,7 +114,7 @@ Runner SetupSimulate(CLI::App& app) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const Eigen::Isometry3d X_WO = PlanarPose(pose[0], pose[1], pose[2]);
     if (!opt->export_path.empty()) {
-      objects::TriangleMesh scene = HandMesh(hand, out.joints, X_WO * out.X_OH);
+      geometry::TriangleMesh scene = HandMesh(hand, out.joints, X_WO * out.X_OH);
       AppendMesh(&scene, ObjectMesh(object, X_WO));
       AppendMesh(&scene, TableMesh(pose[0], pose[1], 0.0));
       ExportMesh(scene, opt->export_path);

@@ -7,9 +7,9 @@
 #include <stdexcept>
 
 #include "graspx/cli/command.h"
+#include "graspx/geometry/shape.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/objects/library.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::cli {
 
@@ -72,53 +72,35 @@ nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
   return {{"position", Vec3Json(X.translation())}, {"quaternion", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
-void AppendMesh(objects::TriangleMesh* a, const objects::TriangleMesh& b) {
-  const int offset = static_cast<int>(a->vertices.size());
-  a->vertices.insert(a->vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (const auto& t : b.triangles) a->triangles.push_back(t + Eigen::Vector3i::Constant(offset));
+void AppendMesh(geometry::TriangleMesh* a, const geometry::TriangleMesh& b) {
+  geometry::Append(b, a);
 }
 
-objects::TriangleMesh HandMesh(const hands::HandModel& hand, const Eigen::VectorXd& q,
-                               const Eigen::Isometry3d& X_WH) {
-  objects::TriangleMesh mesh;
+geometry::TriangleMesh HandMesh(const hands::HandModel& hand, const Eigen::VectorXd& q,
+                                const Eigen::Isometry3d& X_WH) {
+  geometry::TriangleMesh mesh;
   const auto X_HL = hands::ForwardKinematics(hand, q);
   for (int l = 0; l < hand.num_links(); ++l) {
     for (const auto& s : hand.link(l).collision) {
-      const Eigen::Isometry3d X_WS = X_WH * X_HL[l] * s.X_LS;
-      objects::Primitive p;
-      switch (s.kind) {
-        case hands::Shape::kBox:
-          p = objects::Box(s.size.x(), s.size.y(), s.size.z(), X_WS);
-          break;
-        case hands::Shape::kCylinder:
-          p = objects::Cylinder(s.size.x(), s.size.z(), X_WS);
-          break;
-        case hands::Shape::kSphere:
-          p = objects::Sphere(s.size.x(), X_WS);
-          break;
-        case hands::Shape::kCapsule:
-          p = objects::Capsule(s.size.x(), s.size.z(), X_WS);
-          break;
-      }
-      AppendMesh(&mesh, objects::Triangulate(p, 24));
+      geometry::Append(geometry::Triangulate(geometry::Placed(s, X_WH * X_HL[l]), 24), &mesh);
     }
   }
   return mesh;
 }
 
-objects::TriangleMesh ObjectMesh(const objects::Object& object, const Eigen::Isometry3d& X_WO) {
-  objects::TriangleMesh mesh = object.surface();
+geometry::TriangleMesh ObjectMesh(const objects::Object& object, const Eigen::Isometry3d& X_WO) {
+  geometry::TriangleMesh mesh = object.surface();
   for (auto& v : mesh.vertices) v = X_WO * v;
   return mesh;
 }
 
-objects::TriangleMesh TableMesh(double x, double y, double height) {
+geometry::TriangleMesh TableMesh(double x, double y, double height) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(x, y, height - 0.01);
-  return objects::Triangulate(objects::Box(1.2, 1.2, 0.02, X));
+  return geometry::Triangulate(geometry::Box(1.2, 1.2, 0.02, X));
 }
 
-void ExportMesh(const objects::TriangleMesh& mesh, const std::filesystem::path& path) {
+void ExportMesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& path) {
   const std::string ext = path.extension().string();
   if (ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".glb" && ext != ".gltf") {
     throw std::invalid_argument("--export '" + path.string() +

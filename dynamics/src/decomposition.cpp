@@ -9,7 +9,7 @@
 
 namespace graspx::dynamics {
 
-std::vector<std::vector<Eigen::Vector3d>> ConvexPieces(const objects::TriangleMesh& mesh,
+std::vector<std::vector<Eigen::Vector3d>> ConvexPieces(const geometry::TriangleMesh& mesh,
                                                        double cell) {
   if (!(cell > 0) || !std::isfinite(cell))
     throw std::invalid_argument("ConvexPieces: cell size must be finite and > 0");

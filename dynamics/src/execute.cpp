@@ -118,42 +118,66 @@ struct World {
 // ---------------------------------------------------------------------------
 // Object shapes.
 
-std::unique_ptr<btConvexShape> PrimitiveShape(const objects::Primitive& pr) {
-  const Vector3d s = pr.size;
-  std::unique_ptr<btConvexShape> shape;
-  switch (pr.kind) {
-    case objects::PrimitiveKind::kBox:
-      shape = std::make_unique<btBoxShape>(btVector3(s.x() / 2, s.y() / 2, s.z() / 2));
-      shape->setMargin(std::min(0.002, 0.2 * s.minCoeff()));
+/// The convex hull of `points` (in the child frame) with a small margin.
+std::unique_ptr<btConvexHullShape> HullShape(const std::vector<btVector3>& points) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (const auto& p : points) hull->addPoint(p, false);
+  hull->recalcLocalAabb();
+  hull->setMargin(0.0005);  // never Bullet's 4 cm default
+  return hull;
+}
+
+/// Bullet convex pieces of a shape in its own frame S: one exact shape for
+/// the convex kinds (margins at most `max_margin`, m), and for a tube one
+/// hull per angular sector (48 sectors: the chord of a sector's inner arc
+/// lies 0.07 mm inside a 34 mm bore).
+std::vector<std::unique_ptr<btConvexShape>> BulletPieces(const geometry::Shape& shape,
+                                                         double max_margin) {
+  const Vector3d s = shape.size;
+  std::vector<std::unique_ptr<btConvexShape>> pieces;
+  switch (shape.kind) {
+    case geometry::ShapeKind::kBox:
+      pieces.push_back(std::make_unique<btBoxShape>(btVector3(s.x() / 2, s.y() / 2, s.z() / 2)));
+      pieces.back()->setMargin(std::min(max_margin, 0.2 * s.minCoeff()));
       break;
-    case objects::PrimitiveKind::kCylinder:
-      shape = std::make_unique<btCylinderShapeZ>(btVector3(s.x(), s.x(), s.z() / 2));
-      shape->setMargin(std::min(0.002, 0.2 * std::min(s.x(), s.z())));
+    case geometry::ShapeKind::kCylinder:
+      pieces.push_back(std::make_unique<btCylinderShapeZ>(btVector3(s.x(), s.x(), s.z() / 2)));
+      pieces.back()->setMargin(std::min(max_margin, 0.2 * std::min(s.x(), s.z())));
       break;
-    case objects::PrimitiveKind::kSphere:
-      shape = std::make_unique<btSphereShape>(s.x());
+    case geometry::ShapeKind::kSphere:
+      pieces.push_back(std::make_unique<btSphereShape>(s.x()));
       break;
-    case objects::PrimitiveKind::kCapsule:
-      shape = std::make_unique<btCapsuleShapeZ>(s.x(), s.z());
+    case geometry::ShapeKind::kCapsule:
+      pieces.push_back(std::make_unique<btCapsuleShapeZ>(s.x(), s.z()));
       break;
-    case objects::PrimitiveKind::kCone: {
-      auto hull = std::make_unique<btConvexHullShape>();
+    case geometry::ShapeKind::kCone: {
       constexpr int kN = 32;
+      std::vector<btVector3> points;
       for (int i = 0; i < kN; ++i) {
         const double a = 2 * M_PI * i / kN;
-        for (int e = 0; e < 2; ++e) {
-          const double r = e == 0 ? s.x() : s.y();
-          const double z = e == 0 ? -s.z() / 2 : s.z() / 2;
-          hull->addPoint(btVector3(r * std::cos(a), r * std::sin(a), z), false);
-        }
+        points.emplace_back(s.x() * std::cos(a), s.x() * std::sin(a), -s.z() / 2);
+        points.emplace_back(s.y() * std::cos(a), s.y() * std::sin(a), s.z() / 2);
       }
-      hull->recalcLocalAabb();
-      hull->setMargin(0.0005);
-      shape = std::move(hull);
+      pieces.push_back(HullShape(points));
+      break;
+    }
+    case geometry::ShapeKind::kTube: {
+      constexpr int kSectors = 48;
+      for (int i = 0; i < kSectors; ++i) {
+        std::vector<btVector3> points;
+        for (int e = 0; e < 2; ++e) {
+          const double a = 2 * M_PI * (i + e) / kSectors;
+          for (double r : {s.x(), s.y()}) {
+            for (double z : {-s.z() / 2, s.z() / 2})
+              points.emplace_back(r * std::cos(a), r * std::sin(a), z);
+          }
+        }
+        pieces.push_back(HullShape(points));
+      }
       break;
     }
   }
-  return shape;
+  return pieces;
 }
 
 // ---------------------------------------------------------------------------
@@ -273,9 +297,10 @@ void Scene::Build(const Isometry3d& X_OH_start) {
     auto* compound = w.Keep(std::make_unique<btCompoundShape>());
     if (!object.is_mesh()) {
       for (const auto& pr : object.primitives()) {
-        auto s = PrimitiveShape(pr);
-        compound->addChildShape(Bt(X_BO * pr.X_OP), s.get());
-        w.shapes.push_back(std::move(s));
+        for (auto& s : BulletPieces(pr, 0.002)) {
+          compound->addChildShape(Bt(X_BO * pr.X_FS), s.get());
+          w.shapes.push_back(std::move(s));
+        }
       }
     } else {
       const Vector3d ext = object.bbox_max() - object.bbox_min();
@@ -371,27 +396,11 @@ void Scene::Build(const Isometry3d& X_OH_start) {
       if (link_body[l] != b) continue;
       X_BL[l] = hb.X_HB0.inverse() * X_HL[l];
       for (const auto& sh : hand.link(l).collision) {
-        std::unique_ptr<btConvexShape> s;
-        const Vector3d z = sh.size;
-        switch (sh.kind) {
-          case hands::Shape::kBox:
-            s = std::make_unique<btBoxShape>(btVector3(z.x() / 2, z.y() / 2, z.z() / 2));
-            s->setMargin(std::min(0.001, 0.2 * z.minCoeff()));
-            break;
-          case hands::Shape::kCylinder:
-            s = std::make_unique<btCylinderShapeZ>(btVector3(z.x(), z.x(), z.z() / 2));
-            s->setMargin(std::min(0.001, 0.2 * std::min(z.x(), z.z())));
-            break;
-          case hands::Shape::kSphere:
-            s = std::make_unique<btSphereShape>(z.x());
-            break;
-          case hands::Shape::kCapsule:
-            s = std::make_unique<btCapsuleShapeZ>(z.x(), z.z());
-            break;
+        for (auto& s : BulletPieces(sh, 0.001)) {
+          compound->addChildShape(Bt(X_BL[l] * sh.X_FS), s.get());
+          hb.child_links.push_back(l);
+          w.shapes.push_back(std::move(s));
         }
-        compound->addChildShape(Bt(X_BL[l] * sh.X_LS), s.get());
-        hb.child_links.push_back(l);
-        w.shapes.push_back(std::move(s));
       }
     }
     const Isometry3d X_WB = X_WH * hb.X_HB0;

@@ -57,11 +57,12 @@ HandModel::HandModel(Data data) : data_(std::move(data)) {
       Fail(hand, "link '" + link.name + "': invalid mass");
     if (!link.I_LLcm.allFinite() || !link.p_LLcm.allFinite())
       Fail(hand, "link '" + link.name + "': invalid inertia");
-    for (const Shape& s : link.collision) {
-      if (!(s.size.minCoeff() > 0.0) || !s.size.allFinite() || !IsFinite(s.X_LS))
-        Fail(hand, "link '" + link.name + "': collision shape with non-positive or invalid size");
-      if ((s.kind == Shape::kCapsule || s.kind == Shape::kCylinder) && s.size.x() != s.size.y())
-        Fail(hand, "link '" + link.name + "': cylinder/capsule size must be (r, r, length)");
+    for (const geometry::Shape& s : link.collision) {
+      try {
+        geometry::ValidateShape(s, "link '" + link.name + "': collision shape");
+      } catch (const std::invalid_argument& e) {
+        Fail(hand, e.what());
+      }
     }
     if (link.tactile != !link.sensors.empty())
       Fail(hand, "link '" + link.name + "': tactile flag disagrees with its sensors");

@@ -139,24 +139,24 @@ void MergeUrdfLink(const std::string& urdf_file, const urdf::Link& ulink,
   }
   for (const urdf::CollisionSharedPtr& col : ulink.collision_array) {
     if (!col || !col->geometry) continue;
-    Shape shape;
-    shape.X_LS = X_ML * FromUrdf(col->origin);
+    geometry::Shape shape;
+    shape.X_FS = X_ML * FromUrdf(col->origin);
     switch (col->geometry->type) {
       case urdf::Geometry::BOX: {
         const auto& box = static_cast<const urdf::Box&>(*col->geometry);
-        shape.kind = Shape::kBox;
+        shape.kind = geometry::ShapeKind::kBox;
         shape.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
         break;
       }
       case urdf::Geometry::CYLINDER: {
         const auto& cyl = static_cast<const urdf::Cylinder&>(*col->geometry);
-        shape.kind = Shape::kCylinder;
+        shape.kind = geometry::ShapeKind::kCylinder;
         shape.size = Eigen::Vector3d(cyl.radius, cyl.radius, cyl.length);
         break;
       }
       case urdf::Geometry::SPHERE: {
         const auto& sph = static_cast<const urdf::Sphere&>(*col->geometry);
-        shape.kind = Shape::kSphere;
+        shape.kind = geometry::ShapeKind::kSphere;
         shape.size = Eigen::Vector3d::Constant(sph.radius);
         break;
       }
@@ -409,13 +409,13 @@ void ParseLinkExtras(const JsonField& doc, const UrdfIndex& urdf, HandModel::Dat
     for (size_t i = 0; i < caps->Size(); ++i) {
       const JsonField c = caps->At(i);
       const LinkRef& ref = FindLink(urdf, c.Get("link"));
-      Shape s;
-      s.kind = Shape::kCapsule;
+      geometry::Shape s;
+      s.kind = geometry::ShapeKind::kCapsule;
       const double r = c.Get("radius").Number();
       const double len = c.Get("length").Number();
       if (!(r > 0.0) || !(len > 0.0)) c.Fail("radius and length must be > 0");
       s.size = Eigen::Vector3d(r, r, len);
-      s.X_LS = ref.X_ML * Pose(c);
+      s.X_FS = ref.X_ML * Pose(c);
       data->links[ref.index].collision.push_back(s);
     }
   }

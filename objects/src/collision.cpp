@@ -17,6 +17,8 @@
 #include "graspx/objects/object.h"
 
 namespace graspx::objects {
+
+using geometry::TriangleMesh;
 namespace internal {
 
 struct CollisionCache {
@@ -61,27 +63,33 @@ std::vector<CollisionPart> MakeCollisionParts(const Object& object) {
     parts.push_back({MakeBvh(object.mesh()), Eigen::Isometry3d::Identity()});
     return parts;
   }
-  for (const Primitive& p : object.primitives()) {
+  for (const geometry::Shape& p : object.primitives()) {
     const Eigen::Vector3d& s = p.size;
     std::shared_ptr<fcl::CollisionGeometry<double>> g;
-    Eigen::Isometry3d X_OP = p.X_OP;
+    Eigen::Isometry3d X_OP = p.X_FS;
     switch (p.kind) {
-      case PrimitiveKind::kBox:
+      case geometry::ShapeKind::kBox:
         g = std::make_shared<fcl::Boxd>(s.x(), s.y(), s.z());
         break;
-      case PrimitiveKind::kCylinder:
+      case geometry::ShapeKind::kCylinder:
         g = std::make_shared<fcl::Cylinderd>(s.x(), s.z());
         break;
-      case PrimitiveKind::kSphere:
+      case geometry::ShapeKind::kSphere:
         g = std::make_shared<fcl::Sphered>(s.x());
         break;
-      case PrimitiveKind::kCapsule:
+      case geometry::ShapeKind::kCapsule:
         g = std::make_shared<fcl::Capsuled>(s.x(), s.z());
         break;
-      case PrimitiveKind::kCone: {
-        Primitive local = p;
-        local.X_OP = Eigen::Isometry3d::Identity();
-        g = MakeConvex(Triangulate(local, 48));
+      case geometry::ShapeKind::kCone: {
+        geometry::Shape local = p;
+        local.X_FS = Eigen::Isometry3d::Identity();
+        g = MakeConvex(geometry::Triangulate(local, 48));
+        break;
+      }
+      case geometry::ShapeKind::kTube: {  // not convex: a BVH of its surface
+        geometry::Shape local = p;
+        local.X_FS = Eigen::Isometry3d::Identity();
+        g = MakeBvh(geometry::Triangulate(local, 96));
         break;
       }
     }

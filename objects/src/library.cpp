@@ -13,6 +13,8 @@
 #include "graspx/core/data_dir.h"
 
 namespace graspx::objects {
+
+using geometry::TriangleMesh;
 namespace {
 
 namespace fs = std::filesystem;
@@ -68,80 +70,88 @@ ModelView SelectModel(const JsonField& top, const std::string& model, std::strin
   return {top, std::nullopt};
 }
 
-PrimitiveKind KindFromName(const JsonField& type) {
+geometry::ShapeKind KindFromName(const JsonField& type) {
   const std::string name = type.String();
-  for (PrimitiveKind k : {PrimitiveKind::kBox, PrimitiveKind::kCylinder, PrimitiveKind::kSphere,
-                          PrimitiveKind::kCone, PrimitiveKind::kCapsule}) {
-    if (ToString(k) == name) return k;
+  for (geometry::ShapeKind k : geometry::AllShapeKinds()) {
+    if (geometry::ToString(k) == name) return k;
   }
   type.Fail("unknown primitive type '" + name +
-            "' (expected box, cylinder, sphere, cone or capsule)");
+            "' (expected box, cylinder, sphere, cone, capsule or tube)");
 }
 
 /// A primitive's size from "size" [3] (checked per kind).
-Eigen::Vector3d SizeVector(const JsonField& j, PrimitiveKind kind, double scale) {
+Eigen::Vector3d SizeVector(const JsonField& j, geometry::ShapeKind kind, double scale) {
   const JsonField size = j.Get("size");
   const Eigen::Vector3d s = scale * Vec3(size);
   for (int i = 0; i < 3; ++i) {
     const bool may_be_zero =
-        kind == PrimitiveKind::kCone || (kind == PrimitiveKind::kCapsule && i == 2);
+        kind == geometry::ShapeKind::kCone || (kind == geometry::ShapeKind::kCapsule && i == 2);
     if (may_be_zero ? s[i] < 0 : !(s[i] > 0)) {
       size.At(i).Fail("must be " + std::string(may_be_zero ? ">= 0" : "> 0") + ", got " +
                       core::DescribeJson(size.At(i).value()));
     }
   }
-  if (kind == PrimitiveKind::kSphere && (s.y() != s.x() || s.z() != s.x())) {
+  if (kind == geometry::ShapeKind::kSphere && (s.y() != s.x() || s.z() != s.x())) {
     size.Fail("a sphere's size must be (r, r, r)");
   }
-  if ((kind == PrimitiveKind::kCylinder || kind == PrimitiveKind::kCapsule) && s.y() != s.x()) {
+  if ((kind == geometry::ShapeKind::kCylinder || kind == geometry::ShapeKind::kCapsule) && s.y() != s.x()) {
     size.Fail("expected (radius, radius, length)");
+  }
+  if (kind == geometry::ShapeKind::kTube && !(s.y() < s.x())) {
+    size.Fail("expected (outer_radius, inner_radius, length) with inner < outer");
   }
   return s;
 }
 
 /// A primitive's size from its named fields (radius, length, ...).
-Eigen::Vector3d NamedSize(const JsonField& j, PrimitiveKind kind, double scale) {
+Eigen::Vector3d NamedSize(const JsonField& j, geometry::ShapeKind kind, double scale) {
   auto positive = [&](const char* key) { return scale * j.Get(key).PositiveNumber(); };
   switch (kind) {
-    case PrimitiveKind::kBox:
+    case geometry::ShapeKind::kBox:
       j.Get("size");  // "size: missing": a box has full extents [x, y, z]
       break;
-    case PrimitiveKind::kSphere:
+    case geometry::ShapeKind::kSphere:
       return Eigen::Vector3d::Constant(positive("radius"));
-    case PrimitiveKind::kCylinder: {
+    case geometry::ShapeKind::kCylinder: {
       const double r = positive("radius");
       return Eigen::Vector3d(r, r, positive("length"));
     }
-    case PrimitiveKind::kCapsule: {
+    case geometry::ShapeKind::kCapsule: {
       const double r = positive("radius");
       return Eigen::Vector3d(r, r, scale * j.Get("length").NonNegativeNumber());
     }
-    case PrimitiveKind::kCone: {
+    case geometry::ShapeKind::kCone: {
       const double bottom = scale * j.Get("bottom_radius").NonNegativeNumber();
       const double top = scale * j.Get("top_radius").NonNegativeNumber();
       return Eigen::Vector3d(bottom, top, positive("height"));
+    }
+    case geometry::ShapeKind::kTube: {
+      const double outer = positive("outer_radius");
+      const double inner = positive("inner_radius");
+      if (!(inner < outer)) j.Get("inner_radius").Fail("must be below outer_radius");
+      return Eigen::Vector3d(outer, inner, positive("length"));
     }
   }
   return Eigen::Vector3d::Zero();
 }
 
-Primitive ParsePrimitive(const JsonField& j, double scale) {
+geometry::Shape ParsePrimitive(const JsonField& j, double scale) {
   j.Object();
-  Primitive p;
+  geometry::Shape p;
   p.kind = KindFromName(j.Get("type"));
   p.size = j.Has("size") ? SizeVector(j, p.kind, scale) : NamedSize(j, p.kind, scale);
-  if (p.kind == PrimitiveKind::kCone && p.size.x() == 0 && p.size.y() == 0) {
+  if (p.kind == geometry::ShapeKind::kCone && p.size.x() == 0 && p.size.y() == 0) {
     j.Fail("cone radii are both 0");
   }
   Eigen::Vector3d position = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
   if (const auto f = j.Find("position")) position = scale * Vec3(*f);
   if (const auto f = j.Find("rpy")) rpy = Vec3(*f);
-  p.X_OP = Eigen::Isometry3d::Identity();
-  p.X_OP.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+  p.X_FS = Eigen::Isometry3d::Identity();
+  p.X_FS.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                      Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                      Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                         .toRotationMatrix();
-  p.X_OP.translation() = position;
+  p.X_FS.translation() = position;
   return p;
 }
 
@@ -248,7 +258,7 @@ Object LoadObjectDescription(const fs::path& path, const std::string& model, dou
     }
   }
   if (prims->Size() == 0) prims->Fail("expected a non-empty array");
-  std::vector<Primitive> primitives;
+  std::vector<geometry::Shape> primitives;
   for (std::size_t i = 0; i < prims->Size(); ++i) {
     primitives.push_back(ParsePrimitive(prims->At(i), scale));
   }

@@ -10,10 +10,12 @@ extern "C" {
 
 namespace graspx::objects {
 
+using geometry::TriangleMesh;
+
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-MassProperties PrimitiveMassProperties(const Primitive& primitive, double density) {
+MassProperties PrimitiveMassProperties(const geometry::Shape& primitive, double density) {
   MassProperties mp;
   mp.volume = Volume(primitive);
   mp.mass = density * mp.volume;
@@ -36,18 +38,6 @@ MassProperties Combine(const std::vector<MassProperties>& parts) {
         p.I_SScm_O + p.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
   }
   return out;
-}
-
-double SignedVolume(const TriangleMesh& mesh) {
-  if (mesh.vertices.empty()) return 0.0;
-  const Vector3d r = mesh.vertices.front();
-  double v6 = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const Vector3d a = mesh.vertices[t[0]] - r, b = mesh.vertices[t[1]] - r,
-                   c = mesh.vertices[t[2]] - r;
-    v6 += a.dot(b.cross(c));
-  }
-  return v6 / 6.0;
 }
 
 MassProperties MeshMassProperties(const TriangleMesh& mesh, double density) {

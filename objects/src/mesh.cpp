@@ -23,30 +23,12 @@
 #include <assimp/Importer.hpp>
 
 namespace graspx::objects {
+
+using geometry::TriangleMesh;
 namespace {
 
 using Eigen::Vector3d;
 using Eigen::Vector3i;
-
-struct PositionKey {
-  std::array<std::uint64_t, 3> bits;
-  bool operator==(const PositionKey& o) const { return bits == o.bits; }
-};
-struct PositionHash {
-  std::size_t operator()(const PositionKey& k) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::uint64_t b : k.bits) h = (h ^ b) * 1099511628211ull + (b >> 29);
-    return static_cast<std::size_t>(h);
-  }
-};
-PositionKey KeyOf(const Vector3d& v) {
-  PositionKey k;
-  for (int i = 0; i < 3; ++i) {
-    const double x = v[i] + 0.0;  // maps -0 to +0 so that equal values share a key
-    std::memcpy(&k.bits[i], &x, sizeof(double));
-  }
-  return k;
-}
 
 void CollectNode(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, double scale,
                  TriangleMesh* out, MeshLoadReport* rep) {
@@ -142,78 +124,7 @@ void SilenceAssimp() {
   std::call_once(once, [] { Assimp::DefaultLogger::kill(); });
 }
 
-std::uint64_t EdgeKey(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 }  // namespace
-
-TriangleMesh WeldExactDuplicates(const TriangleMesh& mesh) {
-  TriangleMesh out;
-  std::unordered_map<PositionKey, int, PositionHash> index;
-  index.reserve(mesh.vertices.size());
-  std::vector<int> remap(mesh.vertices.size());
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    auto [it, inserted] =
-        index.try_emplace(KeyOf(mesh.vertices[i]), static_cast<int>(out.vertices.size()));
-    if (inserted) out.vertices.push_back(mesh.vertices[i]);
-    remap[i] = it->second;
-  }
-  out.triangles.reserve(mesh.triangles.size());
-  for (const Vector3i& t : mesh.triangles) {
-    out.triangles.emplace_back(remap.at(t[0]), remap.at(t[1]), remap.at(t[2]));
-  }
-  return out;
-}
-
-namespace {
-
-bool ClosedByIndex(const TriangleMesh& w) {
-  std::unordered_map<std::uint64_t, int> directed;
-  directed.reserve(3 * w.triangles.size());
-  for (const Vector3i& t : w.triangles) {
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return false;
-    for (int k = 0; k < 3; ++k) {
-      if (++directed[EdgeKey(t[k], t[(k + 1) % 3])] > 1) return false;  // orientation/manifold
-    }
-  }
-  for (const auto& [key, count] : directed) {
-    const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
-    if (directed.find(EdgeKey(b, a)) == directed.end()) return false;  // boundary edge
-  }
-  return true;
-}
-
-}  // namespace
-
-bool IsWatertight(const TriangleMesh& mesh) {
-  if (mesh.triangles.empty()) return false;
-  for (const Vector3i& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      if (t[k] < 0 || t[k] >= static_cast<int>(mesh.vertices.size())) return false;
-    }
-  }
-  return ClosedByIndex(mesh) || ClosedByIndex(WeldExactDuplicates(mesh));
-}
-
-void ValidateMesh(const TriangleMesh& mesh, const std::string& what) {
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    if (!mesh.vertices[i].allFinite()) {
-      throw std::invalid_argument(what + ": vertex " + std::to_string(i) +
-                                  " is not finite (NaN or Inf)");
-    }
-  }
-  const int n = static_cast<int>(mesh.vertices.size());
-  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    for (int k = 0; k < 3; ++k) {
-      if (mesh.triangles[i][k] < 0 || mesh.triangles[i][k] >= n) {
-        throw std::invalid_argument(what + ": triangle " + std::to_string(i) +
-                                    " has a vertex index out of range");
-      }
-    }
-  }
-}
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
                       MeshLoadReport* report) {
@@ -254,7 +165,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
   } catch (const std::out_of_range& e) {
     throw std::invalid_argument("mesh file '" + file + "' is corrupt: " + e.what());
   }
-  ValidateMesh(raw, "mesh file '" + file + "'");
+  geometry::ValidateMesh(raw, "mesh file '" + file + "'");
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::vector<int> records;
@@ -274,7 +185,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
     }
     rep.index_preserving = true;
   } else {
-    welded = WeldExactDuplicates(raw);
+    welded = geometry::WeldExactDuplicates(raw);
   }
   TriangleMesh out;
   out.vertices = std::move(welded.vertices);
@@ -308,7 +219,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
     }
   }
   compact.triangles = std::move(out.triangles);
-  rep.watertight = IsWatertight(compact);
+  rep.watertight = geometry::IsWatertight(compact);
   if (!rep.watertight) rep.warnings.push_back("mesh '" + file + "' is not watertight");
   if (rep.dropped_degenerate > 0) {
     rep.warnings.push_back("dropped " + std::to_string(rep.dropped_degenerate) +
@@ -319,7 +230,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
 }
 
 void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
-  ValidateMesh(mesh, "SaveMesh('" + path.string() + "')");
+  geometry::ValidateMesh(mesh, "SaveMesh('" + path.string() + "')");
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::string format;
@@ -372,37 +283,6 @@ void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
     throw std::invalid_argument("SaveMesh: could not write '" + path.string() +
                                 "': " + exporter.GetErrorString());
   }
-}
-
-TriangleMesh Transformed(const TriangleMesh& mesh_A, const Eigen::Isometry3d& X_BA) {
-  TriangleMesh out = mesh_A;
-  for (Vector3d& v : out.vertices) v = X_BA * v;
-  return out;
-}
-
-void Append(const TriangleMesh& src, TriangleMesh* dst) {
-  const int base = static_cast<int>(dst->vertices.size());
-  dst->vertices.insert(dst->vertices.end(), src.vertices.begin(), src.vertices.end());
-  for (const Vector3i& t : src.triangles) dst->triangles.push_back(t + Vector3i::Constant(base));
-}
-
-void BoundingBox(const TriangleMesh& mesh, Vector3d* min, Vector3d* max) {
-  if (mesh.vertices.empty()) throw std::invalid_argument("BoundingBox: empty mesh");
-  *min = *max = mesh.vertices.front();
-  for (const Vector3d& v : mesh.vertices) {
-    *min = min->cwiseMin(v);
-    *max = max->cwiseMax(v);
-  }
-}
-
-double SurfaceArea(const TriangleMesh& mesh) {
-  double area = 0.0;
-  for (const Vector3i& t : mesh.triangles) {
-    area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
-                      .norm();
-  }
-  return area;
 }
 
 }  // namespace graspx::objects

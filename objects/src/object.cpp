@@ -8,13 +8,15 @@
 
 namespace graspx::objects {
 
+using geometry::TriangleMesh;
+
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 struct Object::Data {
   std::string name;
   std::string model;
-  std::vector<Primitive> primitives;
+  std::vector<geometry::Shape> primitives;
   bool is_mesh = false;
   TriangleMesh mesh;  // the surface (mesh objects) or the primitives' triangulation
   MassProperties mass_properties;
@@ -52,7 +54,7 @@ Isometry3d Recentre(const Vector3d& min_F, const Vector3d& max_F) {
 
 }  // namespace
 
-Object Object::FromPrimitives(const std::vector<Primitive>& primitives_F, const Spec& spec) {
+Object Object::FromPrimitives(const std::vector<geometry::Shape>& primitives_F, const Spec& spec) {
   CheckSpec(spec);
   if (primitives_F.empty()) {
     throw std::invalid_argument("object '" + spec.name + "': no primitives");
@@ -64,9 +66,10 @@ Object Object::FromPrimitives(const std::vector<Primitive>& primitives_F, const 
   d->source = spec.source;
   Vector3d min_F = Vector3d::Constant(INFINITY), max_F = Vector3d::Constant(-INFINITY);
   for (std::size_t i = 0; i < primitives_F.size(); ++i) {
-    ValidatePrimitive(primitives_F[i], "object '" + spec.name + "' primitive " + std::to_string(i));
+    geometry::ValidateShape(primitives_F[i],
+                            "object '" + spec.name + "' primitive " + std::to_string(i));
     Vector3d lo, hi;
-    PrimitiveBounds(primitives_F[i], &lo, &hi);
+    geometry::ShapeBounds(primitives_F[i], &lo, &hi);
     min_F = min_F.cwiseMin(lo);
     max_F = max_F.cwiseMax(hi);
   }
@@ -75,21 +78,22 @@ Object Object::FromPrimitives(const std::vector<Primitive>& primitives_F, const 
   d->bbox_min = X_OF * min_F;
   d->bbox_max = X_OF * max_F;
   double volume = 0.0;
-  for (const Primitive& p_F : primitives_F) {
-    Primitive p = p_F;
-    p.X_OP = X_OF * p_F.X_OP;
+  for (const geometry::Shape& p_F : primitives_F) {
+    geometry::Shape p = p_F;
+    p.X_FS = X_OF * p_F.X_FS;
     d->primitives.push_back(p);
     volume += Volume(p);
   }
   d->density = spec.mass > 0 ? spec.mass / volume : spec.density;
   std::vector<MassProperties> parts;
-  for (const Primitive& p : d->primitives) {
+  for (const geometry::Shape& p : d->primitives) {
     parts.push_back(PrimitiveMassProperties(p, d->density));
-    Append(Triangulate(p, 48), &d->mesh);
+    geometry::Append(Triangulate(p, 48), &d->mesh);
   }
   d->mass_properties = Combine(parts);
-  for (const Primitive& p : d->primitives) {
-    d->max_radius = std::max(d->max_radius, MaxDistanceFrom(p, d->mass_properties.p_OScm));
+  for (const geometry::Shape& p : d->primitives) {
+    d->max_radius =
+        std::max(d->max_radius, geometry::MaxDistanceFrom(p, d->mass_properties.p_OScm));
   }
   d->watertight = true;
   Object o;
@@ -103,7 +107,7 @@ Object Object::FromMesh(const TriangleMesh& mesh_F, const Spec& spec,
   CheckSpec(spec);
   const std::string what = "object '" + spec.name + "'";
   if (mesh_F.triangles.empty()) throw std::invalid_argument(what + ": mesh has no triangles");
-  ValidateMesh(mesh_F, what);
+  geometry::ValidateMesh(mesh_F, what);
   auto d = std::make_shared<Data>();
   d->name = spec.name;
   d->model = spec.model;
@@ -112,14 +116,14 @@ Object Object::FromMesh(const TriangleMesh& mesh_F, const Spec& spec,
   d->is_mesh = true;
   d->warnings = report.warnings;
   Vector3d min_F, max_F;
-  BoundingBox(mesh_F, &min_F, &max_F);
+  geometry::BoundingBox(mesh_F, &min_F, &max_F);
   d->X_FileO = spec.recentre ? Recentre(min_F, max_F) : Isometry3d::Identity();
-  d->mesh = Transformed(mesh_F, d->X_FileO.inverse());
-  BoundingBox(d->mesh, &d->bbox_min, &d->bbox_max);
-  d->watertight = IsWatertight(d->mesh);
+  d->mesh = geometry::Transformed(mesh_F, d->X_FileO.inverse());
+  geometry::BoundingBox(d->mesh, &d->bbox_min, &d->bbox_max);
+  d->watertight = geometry::IsWatertight(d->mesh);
   MassProperties unit;  // density 1
   if (d->watertight) {
-    if (SignedVolume(d->mesh) < 0) {
+    if (geometry::SignedVolume(d->mesh) < 0) {
       for (auto& t : d->mesh.triangles) std::swap(t[1], t[2]);
       d->warnings.push_back(what + ": mesh was inside out (clockwise); flipped its triangles");
     }
@@ -150,7 +154,7 @@ Object Object::FromMesh(const TriangleMesh& mesh_F, const Spec& spec,
 
 const std::string& Object::name() const { return data_->name; }
 const std::string& Object::model() const { return data_->model; }
-const std::vector<Primitive>& Object::primitives() const { return data_->primitives; }
+const std::vector<geometry::Shape>& Object::primitives() const { return data_->primitives; }
 bool Object::is_mesh() const { return data_->is_mesh; }
 const TriangleMesh& Object::mesh() const {
   if (!data_->is_mesh) {

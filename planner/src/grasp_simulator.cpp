@@ -1,5 +1,5 @@
 // Kinematic grasp simulation by conservative advancement on certified
-// distances (see grasp_simulator.h, convex.h and docs/planner.md).
+// distances (see grasp_simulator.h, geometry/convex.h and docs/planner.md).
 #include "graspx/planner/grasp_simulator.h"
 
 #include <algorithm>
@@ -9,7 +9,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "convex.h"
+#include "graspx/geometry/collider.h"
+#include "graspx/geometry/convex.h"
+#include "graspx/geometry/mesh_tree.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
 
@@ -19,122 +21,15 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-using geometry::HandConvex;
-using geometry::PrimitiveConvex;
-
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Radius of the smallest sphere about the shape frame's origin that holds the shape.
-double ShapeBoundingRadius(const hands::Shape& s) {
-  switch (s.kind) {
-    case hands::Shape::kBox:
-      return 0.5 * s.size.norm();
-    case hands::Shape::kCylinder:
-      return std::hypot(s.size.x(), 0.5 * s.size.z());
-    case hands::Shape::kSphere:
-      return s.size.x();
-    case hands::Shape::kCapsule:
-      return s.size.x() + 0.5 * s.size.z();
-  }
-  return 0.0;
-}
-
 /// Lowest z of the shape placed at X_OS.
-double ShapeLowestZ(const hands::Shape& s, const Isometry3d& X_OS) {
-  const auto& R = X_OS.linear();
-  const double z = X_OS.translation().z();
-  switch (s.kind) {
-    case hands::Shape::kBox:
-      return z - 0.5 * (std::abs(R(2, 0)) * s.size.x() + std::abs(R(2, 1)) * s.size.y() +
-                        std::abs(R(2, 2)) * s.size.z());
-    case hands::Shape::kCylinder: {
-      const double c = std::abs(R(2, 2));
-      return z - 0.5 * c * s.size.z() - s.size.x() * std::sqrt(std::max(0.0, 1.0 - c * c));
-    }
-    case hands::Shape::kSphere:
-      return z - s.size.x();
-    case hands::Shape::kCapsule:
-      return z - 0.5 * std::abs(R(2, 2)) * s.size.z() - s.size.x();
-  }
-  return z;
-}
-
-/// Outward surface normal of a primitive at (or near) the surface point p_O.
-/// Where the point lies on several faces (an edge of a box, the rim of a
-/// cylinder) the face whose normal best matches `sep_O` (the unit direction
-/// from the object towards the touching link, or zero) is chosen. Returns
-/// false when no analytic normal is available.
-bool PrimitiveOutwardNormal(const objects::Primitive& prim, const Vector3d& p_O,
-                            const Vector3d& sep_O, Vector3d* n_O) {
-  const Vector3d p = prim.X_OP.inverse() * p_O;  // in the primitive frame P
-  const Vector3d sep = prim.X_OP.linear().transpose() * sep_O;
-  // Candidate faces: (gap from the face, outward normal in P).
-  std::vector<std::pair<double, Vector3d>> faces;
-  switch (prim.kind) {
-    case objects::PrimitiveKind::kBox: {
-      const Vector3d half = 0.5 * prim.size;
-      for (int i = 0; i < 3; ++i) {
-        Vector3d n = Vector3d::Zero();
-        n(i) = p(i) >= 0 ? 1.0 : -1.0;
-        faces.emplace_back(std::abs(half(i) - std::abs(p(i))), n);
-      }
-      break;
-    }
-    case objects::PrimitiveKind::kSphere:
-      if (p.norm() == 0) return false;
-      faces.emplace_back(0.0, p.normalized());
-      break;
-    case objects::PrimitiveKind::kCylinder: {
-      const double r = prim.size.x();
-      const double h = 0.5 * prim.size.z();
-      const double rho = std::hypot(p.x(), p.y());
-      faces.emplace_back(std::abs(h - std::abs(p.z())), Vector3d(0, 0, p.z() >= 0 ? 1.0 : -1.0));
-      if (rho > 0) faces.emplace_back(std::abs(r - rho), Vector3d(p.x() / rho, p.y() / rho, 0.0));
-      break;
-    }
-    case objects::PrimitiveKind::kCapsule: {
-      const double h = 0.5 * prim.size.z();
-      const Vector3d d = p - Vector3d(0, 0, std::clamp(p.z(), -h, h));
-      if (d.norm() == 0) return false;
-      faces.emplace_back(0.0, d.normalized());
-      break;
-    }
-    case objects::PrimitiveKind::kCone: {
-      const double r0 = prim.size.x();
-      const double r1 = prim.size.y();
-      const double h = prim.size.z();
-      const double rho = std::hypot(p.x(), p.y());
-      const double t = std::clamp(p.z() / h + 0.5, 0.0, 1.0);
-      const double slant = std::hypot(r1 - r0, h);
-      faces.emplace_back(std::abs(p.z() + 0.5 * h), Vector3d(0, 0, -1));
-      faces.emplace_back(std::abs(p.z() - 0.5 * h), Vector3d(0, 0, 1));
-      if (rho > 0) {
-        // Side normal: perpendicular to the slant (r1 - r0, h) in the (rho, z) plane.
-        const Vector3d radial(p.x() / rho, p.y() / rho, 0.0);
-        faces.emplace_back(std::abs(rho - (r0 + (r1 - r0) * t)) * h / slant,
-                           (radial * h + Vector3d(0, 0, r0 - r1)).normalized());
-      }
-      break;
-    }
-  }
-  if (faces.empty()) return false;
-  double best_gap = kInf;
-  for (const auto& f : faces) best_gap = std::min(best_gap, f.first);
-  const double scale = prim.size.maxCoeff();
-  const Vector3d* best = nullptr;
-  double best_dot = -kInf;
-  for (const auto& f : faces) {
-    if (f.first > best_gap + 1e-6 * scale) continue;  // not on this face
-    const double dot = f.second.dot(sep);
-    if (best == nullptr || dot > best_dot) {
-      best = &f.second;
-      best_dot = dot;
-    }
-  }
-  *n_O = prim.X_OP.linear() * *best;
-  return true;
+double ShapeLowestZ(const geometry::Shape& s, const Isometry3d& X_OS) {
+  geometry::Shape placed = s;
+  placed.X_FS = X_OS;
+  return geometry::Support(placed, -Vector3d::UnitZ()).z();
 }
 
 }  // namespace
@@ -143,7 +38,7 @@ namespace internal {
 
 struct LinkGeometry {
   std::vector<geometry::Convex> geometry;  // one per shape
-  std::vector<hands::Shape> shapes;
+  std::vector<geometry::Shape> shapes;
   double mu = 0.5;  // friction against the object
 };
 
@@ -160,7 +55,7 @@ struct SimulatorData {
   objects::Object object;
   hands::HandModel hand;
   SimulationOptions options;
-  std::vector<geometry::Convex> parts;  // object primitives, placed by their X_OP
+  std::vector<geometry::Collider> parts;  // object primitives, placed by their X_FS
   std::shared_ptr<geometry::MeshTree> mesh;
   Vector3d centre = Vector3d::Zero();
   double bound_radius = 0.0;
@@ -189,7 +84,7 @@ struct SimulatorData {
     LinkDistance best;
     const auto& lg = links[link];
     {
-      const geometry::Placed shape{&lg.geometry[s], X_OL * lg.shapes[s].X_LS};
+      const geometry::PlacedConvex shape{&lg.geometry[s], X_OL * lg.shapes[s].X_FS};
       auto consider = [&](const geometry::Distance& d, int part) {
         const double lb = d.intersecting ? -1.0 : d.lower_bound;
         if (lb < best.distance) {
@@ -209,8 +104,7 @@ struct SimulatorData {
         ++*queries;
       }
       for (std::size_t p = 0; p < parts.size(); ++p) {
-        consider(geometry::ConvexDistance(shape, {&parts[p], object.primitives()[p].X_OP}),
-                 static_cast<int>(p));
+        consider(parts[p].Query(shape, object.primitives()[p].X_FS), static_cast<int>(p));
         ++*queries;
       }
     }
@@ -219,7 +113,7 @@ struct SimulatorData {
 
   double LowestZ(int link, const Isometry3d& X_OL) const {
     double z = kInf;
-    for (const auto& s : links[link].shapes) z = std::min(z, ShapeLowestZ(s, X_OL * s.X_LS));
+    for (const auto& s : links[link].shapes) z = std::min(z, ShapeLowestZ(s, X_OL * s.X_FS));
     return z;
   }
 
@@ -240,7 +134,7 @@ struct SimulatorData {
     } else if (d.part >= 0 && d.part < static_cast<int>(object.primitives().size())) {
       Vector3d sep = d.p_O_link - d.p_O_object;
       sep = sep.norm() > 0 ? Vector3d(sep.normalized()) : Vector3d::Zero();
-      ok = PrimitiveOutwardNormal(object.primitives()[d.part], d.p_O_object, sep, &n_out);
+      ok = geometry::OutwardNormal(object.primitives()[d.part], d.p_O_object, sep, &n_out);
     }
     if (!ok) {
       // No analytic normal: the direction between the nearest points.
@@ -300,7 +194,7 @@ GraspSimulator::GraspSimulator(const objects::Object& object, const hands::HandM
   if (object.is_mesh()) {
     d.mesh = std::make_shared<geometry::MeshTree>(object.mesh().vertices, object.mesh().triangles);
   } else {
-    for (const auto& p : object.primitives()) d.parts.push_back(PrimitiveConvex(p));
+    for (const auto& p : object.primitives()) d.parts.emplace_back(p);
   }
   d.centre = 0.5 * (object.bbox_min() + object.bbox_max());
   d.bound_radius = 0.5 * (object.bbox_max() - object.bbox_min()).norm();
@@ -312,7 +206,7 @@ GraspSimulator::GraspSimulator(const objects::Object& object, const hands::HandM
     const auto& link = hand.link(l);
     auto& lg = d.links[l];
     for (const auto& shape : link.collision) {
-      lg.geometry.push_back(HandConvex(shape));
+      lg.geometry.push_back(geometry::ConvexOf(shape));
       lg.shapes.push_back(shape);
     }
     try {
@@ -337,7 +231,7 @@ GraspSimulator::GraspSimulator(const objects::Object& object, const hands::HandM
   for (int l = 0; l < n_links; ++l) {
     for (const auto& s : hand.link(l).collision) {
       link_extent[l] =
-          std::max(link_extent[l], s.X_LS.translation().norm() + ShapeBoundingRadius(s));
+          std::max(link_extent[l], s.X_FS.translation().norm() + geometry::BoundingRadius(s));
     }
   }
   d.rho.assign(n_joints, std::vector<double>(n_links, 0.0));
@@ -395,8 +289,8 @@ double GraspSimulator::PreshapeReach(const hands::GraspType& grasp) const {
   double forward = 0.0;
   for (int l = 0; l < hand.num_links(); ++l) {
     for (const auto& s : d.links[l].shapes) {
-      const Isometry3d X_PS = X_PH * X_HL[l] * s.X_LS;
-      forward = std::max(forward, X_PS.translation().z() + ShapeBoundingRadius(s));
+      const Isometry3d X_PS = X_PH * X_HL[l] * s.X_FS;
+      forward = std::max(forward, X_PS.translation().z() + geometry::BoundingRadius(s));
     }
   }
   return forward;

@@ -7,7 +7,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "convex.h"
+#include "graspx/geometry/collider.h"
+#include "graspx/geometry/convex.h"
+#include "graspx/geometry/mesh_tree.h"
 #include "graspx/hands/kinematics.h"
 
 namespace graspx::planner {
@@ -60,8 +62,8 @@ struct Obstacle {
   Isometry3d X_WO = Isometry3d::Identity();  // frame of the geometry below
   Isometry3d X_OW = Isometry3d::Identity();
   std::shared_ptr<geometry::MeshTree> mesh;  // in O
-  std::vector<geometry::Convex> parts;       // in O, placed by part_X_OP
-  std::vector<Isometry3d> part_X_OP;
+  std::vector<geometry::Collider> parts;     // in O, placed by part_X_OS
+  std::vector<Isometry3d> part_X_OS;
   std::vector<double> part_radius;  // bounding ball about the part's origin
 };
 
@@ -92,7 +94,7 @@ struct SceneCheckerData {
     double best = kInf;
     const Isometry3d X_OL = ob.X_OW * X_WL;
     for (std::size_t s = 0; s < link.shapes.size(); ++s) {
-      const geometry::Placed shape{&link.shapes[s], X_OL * link.X_LS[s]};
+      const geometry::PlacedConvex shape{&link.shapes[s], X_OL * link.X_LS[s]};
       if (ob.mesh) {
         const geometry::Distance d = ob.mesh->Query(shape, kInf, exact ? 0.0 : 0.25);
         ++*queries;
@@ -101,14 +103,14 @@ struct SceneCheckerData {
       for (std::size_t p = 0; p < ob.parts.size(); ++p) {
         // Far apart, the bounding balls' gap is a certified lower bound good
         // enough for conservative advancement (steps of at least kFar).
-        const double ball_gap = (shape.X.translation() - ob.part_X_OP[p].translation()).norm() -
+        const double ball_gap = (shape.X.translation() - ob.part_X_OS[p].translation()).norm() -
                                 link.radius[s] - ob.part_radius[p];
         if (!exact && ball_gap > kFar) {
           best = std::min(best, ball_gap);
           continue;
         }
         const geometry::Distance d =
-            geometry::ConvexDistance(shape, {&ob.parts[p], ob.part_X_OP[p]}, 1e-6);
+            ob.parts[p].Query(shape, ob.part_X_OS[p], exact ? 0.0 : 0.25, 1e-6);
         ++*queries;
         best = std::min(best, d.intersecting ? -1.0 : d.lower_bound);
       }
@@ -222,9 +224,9 @@ SceneChecker::SceneChecker(const Scene& scene, const hands::HandModel& hand,
       ob.mesh = std::make_shared<geometry::MeshTree>(obj.mesh().vertices, obj.mesh().triangles);
     } else {
       for (const auto& p : obj.primitives()) {
-        ob.parts.push_back(geometry::PrimitiveConvex(p));
-        ob.part_X_OP.push_back(p.X_OP);
-        ob.part_radius.push_back(ob.parts.back().BoundingRadius());
+        ob.parts.emplace_back(p);
+        ob.part_X_OS.push_back(p.X_FS);
+        ob.part_radius.push_back(ob.parts.back().bounding_radius());
       }
     }
     d.obstacles.push_back(std::move(ob));
@@ -242,9 +244,9 @@ SceneChecker::SceneChecker(const Scene& scene, const hands::HandModel& hand,
     ob.X_OW = box.X_WB.inverse();
     ob.centre_W = box.X_WB.translation();
     ob.radius = 0.5 * box.size.norm();
-    ob.parts.push_back(geometry::Convex::Box(box.size));
-    ob.part_X_OP.push_back(Isometry3d::Identity());
-    ob.part_radius.push_back(ob.parts.back().BoundingRadius());
+    ob.parts.emplace_back(geometry::Box(box.size.x(), box.size.y(), box.size.z()));
+    ob.part_X_OS.push_back(Isometry3d::Identity());
+    ob.part_radius.push_back(ob.parts.back().bounding_radius());
     d.obstacles.push_back(std::move(ob));
   }
 
@@ -255,11 +257,11 @@ SceneChecker::SceneChecker(const Scene& scene, const hands::HandModel& hand,
   for (int l = 0; l < n_links; ++l) {
     auto& hl = d.links[l];
     for (const auto& s : hand.link(l).collision) {
-      hl.shapes.push_back(geometry::HandConvex(s));
-      hl.X_LS.push_back(s.X_LS);
+      hl.shapes.push_back(geometry::ConvexOf(s));
+      hl.X_LS.push_back(s.X_FS);
       hl.radius.push_back(hl.shapes.back().BoundingRadius());
       hl.extent =
-          std::max(hl.extent, s.X_LS.translation().norm() + hl.shapes.back().BoundingRadius());
+          std::max(hl.extent, s.X_FS.translation().norm() + hl.shapes.back().BoundingRadius());
     }
   }
   d.ancestors.assign(n_links, {});

@@ -7,16 +7,18 @@
 
 #include <gtest/gtest.h>
 
+#include "graspx/geometry/shape.h"
 #include "graspx/objects/library.h"
 #include "graspx/objects/mass_properties.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::dynamics {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 // True when p lies inside the convex hull of `points` (qhull, outward faces).
 bool InsideHull(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p) {
-  objects::TriangleMesh hull;
+  geometry::TriangleMesh hull;
   try {
     hull = objects::ConvexHull(points);
   } catch (const std::invalid_argument&) {
@@ -59,9 +61,9 @@ TEST(ConvexPieces, MugCavityStaysEmptyAndSurfaceIsCovered) {
 }
 
 TEST(ConvexPieces, ConvexBoxInOneCellIsOnePiece) {
-  const objects::TriangleMesh box = objects::Triangulate(objects::Box(0.1, 0.2, 0.3));
+  const geometry::TriangleMesh box = geometry::Triangulate(geometry::Box(0.1, 0.2, 0.3));
   // The box is centred at the origin: shift it into one cell.
-  objects::TriangleMesh shifted = box;
+  geometry::TriangleMesh shifted = box;
   for (auto& v : shifted.vertices) v += Eigen::Vector3d(0.5, 0.5, 0.5);
   const auto pieces = ConvexPieces(shifted, 1.0);
   ASSERT_EQ(pieces.size(), 1u);

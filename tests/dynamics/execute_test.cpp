@@ -15,6 +15,8 @@
 namespace graspx::dynamics {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 struct Fixture {
   objects::Object object = objects::LoadObject("rice_box");
   const hands::HandModel& hand = hands::BuiltinHand("barrett");
@@ -261,7 +263,8 @@ TEST(ExecuteGrasp, LiftTestHoldsTheBoxOnlyWithEnoughGraspForce) {
   spec.material = "cardboard";
   spec.recentre = false;
   const objects::Object light = objects::Object::FromPrimitives(
-      {objects::Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))}, spec);
+      {geometry::Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))},
+      spec);
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;
   opt.lift_test = true;

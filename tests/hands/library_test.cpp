@@ -15,6 +15,8 @@
 namespace graspx::hands {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 namespace fs = std::filesystem;
 using graspx::test::ReadFile;
 using graspx::test::ScratchDir;
@@ -60,8 +62,8 @@ TEST(Library, BuiltinHandsLoad) {
   // Finger links carry capsules from the JSON; the palm its URDF cylinder.
   const Link& prox = barrett.link(barrett.FindLink("f3_proximal"));
   ASSERT_EQ(prox.collision.size(), 1u);
-  EXPECT_EQ(prox.collision[0].kind, Shape::kCapsule);
-  EXPECT_EQ(barrett.link(0).collision[0].kind, Shape::kCylinder);
+  EXPECT_EQ(prox.collision[0].kind, geometry::ShapeKind::kCapsule);
+  EXPECT_EQ(barrett.link(0).collision[0].kind, geometry::ShapeKind::kCylinder);
   EXPECT_NEAR(barrett.link(0).collision[0].size.x(), 0.045, 1e-12);
   for (const Link& link : barrett.links()) {
     EXPECT_GT(link.mass, 0.0) << link.name;
@@ -128,7 +130,7 @@ TEST(Library, FixedJointsAreMerged) {
   // Combined centre of mass: (0.50573 * 0.04 + 0.1 * 0.2) / 0.60573.
   EXPECT_NEAR(palm.p_LLcm.z(), (0.50573 * 0.04 + 0.1 * 0.2) / 0.60573, 1e-12);
   ASSERT_EQ(palm.collision.size(), 3u);
-  EXPECT_NEAR(palm.collision[2].X_LS.translation().z(), 0.2, 1e-12);
+  EXPECT_NEAR(palm.collision[2].X_FS.translation().z(), 0.2, 1e-12);
   EXPECT_INPUT_ERROR(hand.FindLink("palm_plate"), "palm_plate");
 }
 

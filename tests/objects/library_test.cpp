@@ -15,6 +15,8 @@
 namespace graspx::objects {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 using graspx::test::ScratchDir;
@@ -101,7 +103,7 @@ TEST(LibraryTest, FullMugIsHollowWithOpenTopAndHandle) {
 TEST(LibraryTest, FullBottleHasShoulderNeckAndCap) {
   const Object full = LoadObject("bottle");
   ASSERT_EQ(full.primitives().size(), 4u);
-  EXPECT_EQ(full.primitives()[1].kind, PrimitiveKind::kCone);
+  EXPECT_EQ(full.primitives()[1].kind, ShapeKind::kCone);
   EXPECT_TRUE(Occupied(full, Vector3d(0, 0, 0.215)));    // cap
   EXPECT_FALSE(Occupied(full, Vector3d(0.02, 0, 0.2)));  // beside the neck
   const Object prim = LoadObject("bottle", "primitive");

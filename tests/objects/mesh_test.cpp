@@ -9,11 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "../test_util.h"
+#include "graspx/geometry/shape.h"
 #include "graspx/objects/mass_properties.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::objects {
 namespace {
+
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
 
 namespace fs = std::filesystem;
 using graspx::test::ScratchDir;

@@ -16,6 +16,8 @@
 namespace graspx::objects {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
@@ -33,7 +35,7 @@ TEST(ObjectTest, PrimitivesAreRecentredOntoTheTable) {
   EXPECT_NEAR(o.bbox_max().z(), 0.4, 1e-12);  // box -0.65..-0.35, sphere to -0.25
   EXPECT_NEAR(o.bbox_min().x() + o.bbox_max().x(), 0.0, 1e-12);
   EXPECT_NEAR(o.bbox_min().y() + o.bbox_max().y(), 0.0, 1e-12);
-  EXPECT_TRUE(o.primitives()[0].X_OP.translation().isApprox(Vector3d(0, 0, 0.15)));
+  EXPECT_TRUE(o.primitives()[0].X_FS.translation().isApprox(Vector3d(0, 0, 0.15)));
   const double vol = 0.1 * 0.2 * 0.3 + 4.0 / 3.0 * M_PI * 0.05 * 0.05 * 0.05;
   EXPECT_NEAR(o.mass_properties().volume, vol, 1e-12);
   EXPECT_NEAR(o.mass(), 500 * vol, 1e-9);
@@ -80,7 +82,7 @@ TEST(ObjectTest, ClosedMeshUsesDivergenceTheoremAndIsRecentred) {
   Object::Spec spec;
   spec.name = "cyl";
   spec.density = 800;
-  const Primitive cyl = Cylinder(0.03, 0.1, At(0.2, -0.1, 0.4));
+  const Shape cyl = Cylinder(0.03, 0.1, At(0.2, -0.1, 0.4));
   const TriangleMesh mesh = Triangulate(cyl, 64);
   const Object o = Object::FromMesh(mesh, spec);
   EXPECT_TRUE(o.is_mesh());
@@ -153,11 +155,11 @@ TEST(CollisionTest, PartsMatchPrimitivesAndCollideCorrectly) {
     fcl::distance(&a, &b, req, res);
     return res.min_distance;
   };
-  const double top = o.primitives()[2].X_OP.translation().z() + 0.02;
+  const double top = o.primitives()[2].X_FS.translation().z() + 0.02;
   EXPECT_NEAR(distance(parts[2], Vector3d(0, 0, top + 0.03)), 0.03 - 0.005, 1e-6);
   // Positions in O after re-centring (x shifted by the bbox centre, -0.005).
-  const Vector3d box_O = o.primitives()[0].X_OP.translation();
-  const Vector3d sphere_O = o.primitives()[4].X_OP.translation();
+  const Vector3d box_O = o.primitives()[0].X_FS.translation();
+  const Vector3d sphere_O = o.primitives()[4].X_FS.translation();
   EXPECT_NEAR(box_O.x(), 0.005, 1e-12);
   EXPECT_NEAR(distance(parts[0], box_O + Vector3d(0.2, 0, 0)), 0.2 - 0.05 - 0.005, 1e-6);
   EXPECT_NEAR(distance(parts[4], sphere_O + Vector3d(0, 0, 0.08)), 0.08 - 0.02 - 0.005, 1e-6);

@@ -1,6 +1,6 @@
 // Exact primitive geometry and mass properties against closed forms, an
 // independent slice integration, and the triangulation's divergence sum.
-#include "graspx/objects/primitive.h"
+#include "graspx/geometry/shape.h"
 
 #include <cmath>
 #include <functional>
@@ -13,6 +13,8 @@
 
 namespace graspx::objects {
 namespace {
+
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
 
 using Eigen::Isometry3d;
 using Eigen::Matrix3d;
@@ -87,7 +89,7 @@ TEST(PrimitiveTest, ConeMatchesSliceIntegration) {
   for (auto [rb, rt, h] :
        {std::array<double, 3>{0.0325, 0.0125, 0.045}, std::array<double, 3>{0.02, 0.0, 0.05},
         std::array<double, 3>{0.0, 0.03, 0.04}, std::array<double, 3>{0.01, 0.03, 0.02}}) {
-    const Primitive p = Cone(rb, rt, h);
+    const Shape p = Cone(rb, rt, h);
     const auto ref =
         SliceIntegrate([&](double z) { return rb + (rt - rb) * (z + h / 2) / h; }, -h / 2, h / 2);
     EXPECT_NEAR(Volume(p), ref[0], 1e-9 * ref[0]);
@@ -97,7 +99,7 @@ TEST(PrimitiveTest, ConeMatchesSliceIntegration) {
     EXPECT_NEAR(I(0, 0), ref[3], 1e-8 * ref[3]);
     // The cylinder is the special case rb == rt.
   }
-  const Primitive cyl_as_cone = Cone(0.02, 0.02, 0.1);
+  const Shape cyl_as_cone = Cone(0.02, 0.02, 0.1);
   EXPECT_NEAR(Volume(cyl_as_cone), Volume(Cylinder(0.02, 0.1)), 1e-15);
   EXPECT_TRUE(Inertia(cyl_as_cone, 1).isApprox(Inertia(Cylinder(0.02, 0.1), 1), 1e-12));
 }
@@ -110,7 +112,7 @@ TEST(PrimitiveTest, CapsuleMatchesSliceIntegration) {
         return std::sqrt(std::max(0.0, r * r - d * d));
       },
       -L / 2 - r, L / 2 + r, 400000);
-  const Primitive p = Capsule(r, L);
+  const Shape p = Capsule(r, L);
   EXPECT_NEAR(Volume(p), ref[0], 1e-7 * ref[0]);
   EXPECT_NEAR(CenterOfMass(p).norm(), 0.0, 1e-15);
   const Matrix3d I = Inertia(p, 1.0);
@@ -120,10 +122,11 @@ TEST(PrimitiveTest, CapsuleMatchesSliceIntegration) {
 
 TEST(PrimitiveTest, TriangulationIsClosedAndConvergesToExactMassProperties) {
   const Isometry3d X = SomePose();
-  const std::vector<Primitive> prims = {Box(0.1, 0.05, 0.02, X),  Cylinder(0.03, 0.1, X),
-                                        Sphere(0.036, X),         Cone(0.0325, 0.0125, 0.045, X),
-                                        Cone(0.03, 0.0, 0.06, X), Capsule(0.02, 0.07, X)};
-  for (const Primitive& p : prims) {
+  const std::vector<Shape> prims = {Box(0.1, 0.05, 0.02, X),    Cylinder(0.03, 0.1, X),
+                                    Sphere(0.036, X),           Cone(0.0325, 0.0125, 0.045, X),
+                                    Cone(0.03, 0.0, 0.06, X),   Capsule(0.02, 0.07, X),
+                                    Tube(0.04, 0.034, 0.075, X)};
+  for (const Shape& p : prims) {
     SCOPED_TRACE(std::string(ToString(p.kind)));
     const MassProperties exact = PrimitiveMassProperties(p, 1000.0);
     double previous_error = INFINITY;
@@ -140,7 +143,7 @@ TEST(PrimitiveTest, TriangulationIsClosedAndConvergesToExactMassProperties) {
         EXPECT_LT((tri.I_SScm_O - exact.I_SScm_O).norm(), 1e-3 * exact.I_SScm_O.norm());
       }
     }
-    if (p.kind == PrimitiveKind::kBox) {
+    if (p.kind == ShapeKind::kBox) {
       EXPECT_LT(previous_error, 1e-12);  // exact polyhedron
     }
   }
@@ -148,12 +151,13 @@ TEST(PrimitiveTest, TriangulationIsClosedAndConvergesToExactMassProperties) {
 
 TEST(PrimitiveTest, SupportAndMaxDistanceAreExact) {
   const Isometry3d X = SomePose();
-  const std::vector<Primitive> prims = {Box(0.1, 0.05, 0.02, X),  Cylinder(0.03, 0.1, X),
-                                        Sphere(0.036, X),         Cone(0.0325, 0.0125, 0.045, X),
-                                        Cone(0.0, 0.02, 0.03, X), Capsule(0.02, 0.07, X)};
+  const std::vector<Shape> prims = {Box(0.1, 0.05, 0.02, X),    Cylinder(0.03, 0.1, X),
+                                    Sphere(0.036, X),           Cone(0.0325, 0.0125, 0.045, X),
+                                    Cone(0.0, 0.02, 0.03, X),   Capsule(0.02, 0.07, X),
+                                    Tube(0.04, 0.034, 0.075, X)};
   std::mt19937 rng(7);
   std::normal_distribution<double> g(0.0, 0.05);
-  for (const Primitive& p : prims) {
+  for (const Shape& p : prims) {
     SCOPED_TRACE(std::string(ToString(p.kind)));
     const TriangleMesh fine = Triangulate(p, 720);
     for (int k = 0; k < 20; ++k) {
@@ -171,7 +175,7 @@ TEST(PrimitiveTest, SupportAndMaxDistanceAreExact) {
       EXPECT_LE(s.dot(d), best + 2e-5 * d.norm());
     }
     Vector3d lo, hi, mlo, mhi;
-    PrimitiveBounds(p, &lo, &hi);
+    ShapeBounds(p, &lo, &hi);
     BoundingBox(fine, &mlo, &mhi);
     EXPECT_TRUE((lo.array() <= mlo.array() + 1e-12).all());
     EXPECT_TRUE((hi.array() >= mhi.array() - 1e-12).all());
@@ -180,19 +184,24 @@ TEST(PrimitiveTest, SupportAndMaxDistanceAreExact) {
 }
 
 TEST(PrimitiveTest, ValidationRejectsBadSizes) {
-  EXPECT_THROW(ValidatePrimitive(Box(0.1, -0.1, 0.1)), std::invalid_argument);
-  EXPECT_THROW(ValidatePrimitive(Sphere(0.0)), std::invalid_argument);
-  EXPECT_THROW(ValidatePrimitive(Cylinder(0.1, NAN)), std::invalid_argument);
-  EXPECT_THROW(ValidatePrimitive(Cone(0.0, 0.0, 0.1)), std::invalid_argument);
-  EXPECT_THROW(ValidatePrimitive(Cone(-0.1, 0.1, 0.1)), std::invalid_argument);
-  EXPECT_THROW(ValidatePrimitive(Capsule(0.1, -0.1)), std::invalid_argument);
-  EXPECT_NO_THROW(ValidatePrimitive(Capsule(0.1, 0.0)));
-  EXPECT_NO_THROW(ValidatePrimitive(Cone(0.1, 0.0, 0.1)));
-  Primitive scaled = Box(0.1, 0.1, 0.1);
-  scaled.X_OP.linear() *= 2.0;
-  EXPECT_THROW(ValidatePrimitive(scaled), std::invalid_argument);
-  EXPECT_EQ(PrimitiveKindFromString("cone"), PrimitiveKind::kCone);
-  EXPECT_THROW(PrimitiveKindFromString("torus"), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Box(0.1, -0.1, 0.1)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Sphere(0.0)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Cylinder(0.1, NAN)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Cone(0.0, 0.0, 0.1)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Cone(-0.1, 0.1, 0.1)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Capsule(0.1, -0.1)), std::invalid_argument);
+  EXPECT_NO_THROW(ValidateShape(Capsule(0.1, 0.0)));
+  EXPECT_NO_THROW(ValidateShape(Cone(0.1, 0.0, 0.1)));
+  EXPECT_THROW(ValidateShape(Tube(0.04, 0.04, 0.1)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Tube(0.04, 0.0, 0.1)), std::invalid_argument);
+  EXPECT_THROW(ValidateShape(Tube(0.04, 0.03, 0.0)), std::invalid_argument);
+  EXPECT_NO_THROW(ValidateShape(Tube(0.04, 0.034, 0.075)));
+  Shape scaled = Box(0.1, 0.1, 0.1);
+  scaled.X_FS.linear() *= 2.0;
+  EXPECT_THROW(ValidateShape(scaled), std::invalid_argument);
+  EXPECT_EQ(ShapeKindFromString("cone"), ShapeKind::kCone);
+  EXPECT_EQ(ShapeKindFromString("tube"), ShapeKind::kTube);
+  EXPECT_THROW(ShapeKindFromString("torus"), std::invalid_argument);
 }
 
 TEST(MassPropertiesTest, CombineUsesParallelAxisTheorem) {

@@ -10,15 +10,16 @@
 #include "../test_util.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::planner {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
-objects::Object MakeObject(const std::vector<objects::Primitive>& prims, const std::string& name,
+objects::Object MakeObject(const std::vector<geometry::Shape>& prims, const std::string& name,
                            const std::string& material = "plastic") {
   objects::Object::Spec spec;
   spec.name = name;
@@ -29,16 +30,16 @@ objects::Object MakeObject(const std::vector<objects::Primitive>& prims, const s
 }
 
 // Distance of p_O from the surface of a primitive (box or cylinder), exact.
-double SurfaceDistance(const objects::Primitive& prim, const Vector3d& p_O) {
-  const Vector3d p = prim.X_OP.inverse() * p_O;
-  if (prim.kind == objects::PrimitiveKind::kBox) {
+double SurfaceDistance(const geometry::Shape& prim, const Vector3d& p_O) {
+  const Vector3d p = prim.X_FS.inverse() * p_O;
+  if (prim.kind == geometry::ShapeKind::kBox) {
     const Vector3d h = 0.5 * prim.size;
     const Vector3d q = p.cwiseAbs() - h;
     const double outside = q.cwiseMax(0.0).norm();
     const double inside = std::min(q.maxCoeff(), 0.0);
     return std::abs(outside + inside);
   }
-  if (prim.kind == objects::PrimitiveKind::kCylinder) {
+  if (prim.kind == geometry::ShapeKind::kCylinder) {
     const double r = prim.size.x(), h = 0.5 * prim.size.z();
     const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - r, std::abs(p.z()) - h);
     const double outside = q.cwiseMax(0.0).norm();
@@ -113,7 +114,7 @@ class BarrettSimulation : public ::testing::Test {
 
 TEST_F(BarrettSimulation, WrapOfAStandingCylinderFromTheSideHoldsIt) {
   const objects::Object can = MakeObject(
-      {objects::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
+      {geometry::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
   const GraspSimulator sim(can, barrett);
   const ApproachGrid grid = ApproachGrid::Default(false);
   // theta = pi/2 (from the side), psi = 0: the fingers curl in a horizontal
@@ -130,8 +131,8 @@ TEST_F(BarrettSimulation, WrapOfAStandingCylinderFromTheSideHoldsIt) {
 }
 
 TEST_F(BarrettSimulation, ContactsOnTheSurfaceAndNoPenetration) {
-  const objects::Primitive box =
-      objects::Box(0.07, 0.14, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)));
+  const geometry::Shape box =
+      geometry::Box(0.07, 0.14, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)));
   const objects::Object obj = MakeObject({box}, "box", "cardboard");
   const GraspSimulator sim(obj, barrett);
   const ApproachGrid grid = ApproachGrid::Parse("5x6x3", false);
@@ -157,7 +158,7 @@ TEST_F(BarrettSimulation, ContactsOnTheSurfaceAndNoPenetration) {
       // The inward normal is a face normal of the box pointing inside: a
       // step along it from the contact lands inside or on the box.
       EXPECT_NEAR(c.contact.n_OC.cwiseAbs().maxCoeff(), 1.0, 1e-9);
-      const Vector3d inner = box.X_OP.inverse() * (c.contact.p_OC + 1e-3 * c.contact.n_OC);
+      const Vector3d inner = box.X_FS.inverse() * (c.contact.p_OC + 1e-3 * c.contact.n_OC);
       EXPECT_TRUE(((0.5 * box.size).array() - inner.array().abs() > -1e-9).all());
       EXPECT_GT(c.contact.mu, 0.0);
     }
@@ -171,7 +172,7 @@ TEST_F(BarrettSimulation, ContactsOnTheSurfaceAndNoPenetration) {
 
 TEST_F(BarrettSimulation, ApproachesFromBelowTheTableAreNeverForceClosure) {
   const objects::Object ball =
-      MakeObject({objects::Sphere(0.04, Isometry3d(Eigen::Translation3d(0, 0, 0.04)))}, "ball");
+      MakeObject({geometry::Sphere(0.04, Isometry3d(Eigen::Translation3d(0, 0, 0.04)))}, "ball");
   const GraspSimulator sim(ball, barrett);
   const ApproachGrid grid = ApproachGrid::Parse("9x4x2", false);
   for (const Approach& a : grid.All()) {
@@ -186,8 +187,8 @@ TEST_F(BarrettSimulation, ApproachThroughEmptySpaceFindsNoContact) {
   // Two balls 0.5 m apart: the bounding-box centre is empty space, and a
   // vertical approach through it touches neither.
   const objects::Object dumbbell =
-      MakeObject({objects::Sphere(0.03, Isometry3d(Eigen::Translation3d(-0.25, 0, 0.03))),
-                  objects::Sphere(0.03, Isometry3d(Eigen::Translation3d(0.25, 0, 0.03)))},
+      MakeObject({geometry::Sphere(0.03, Isometry3d(Eigen::Translation3d(-0.25, 0, 0.03))),
+                  geometry::Sphere(0.03, Isometry3d(Eigen::Translation3d(0.25, 0, 0.03)))},
                  "dumbbell");
   SimulationOptions options;
   options.table = false;  // let the hand travel through the whole box
@@ -202,7 +203,7 @@ TEST_F(BarrettSimulation, TopDownWrapOfALowBoxHitsTheTableOrHolds) {
   // Every status a grasp reports must be one of the documented ones and
   // consistent with its contacts.
   const objects::Object flat = MakeObject(
-      {objects::Box(0.12, 0.12, 0.02, Isometry3d(Eigen::Translation3d(0, 0, 0.01)))}, "flat");
+      {geometry::Box(0.12, 0.12, 0.02, Isometry3d(Eigen::Translation3d(0, 0, 0.01)))}, "flat");
   const GraspSimulator sim(flat, barrett);
   for (const Approach& a : ApproachGrid::Parse("3x3x3", false).All()) {
     const GraspOutcome out = sim.Simulate("wrap", a);
@@ -216,7 +217,7 @@ TEST_F(BarrettSimulation, TopDownWrapOfALowBoxHitsTheTableOrHolds) {
 
 TEST_F(BarrettSimulation, PrecisionGraspRetractsBeforeClosing) {
   const objects::Object can = MakeObject(
-      {objects::Cylinder(0.04, 0.10, Isometry3d(Eigen::Translation3d(0, 0, 0.05)))}, "can");
+      {geometry::Cylinder(0.04, 0.10, Isometry3d(Eigen::Translation3d(0, 0, 0.05)))}, "can");
   const GraspSimulator sim(can, barrett);
   Approach near, far;
   near.retract = 0.005;
@@ -230,7 +231,7 @@ TEST_F(BarrettSimulation, PrecisionGraspRetractsBeforeClosing) {
 
 TEST_F(BarrettSimulation, ResultsAreIdenticalAcrossThreads) {
   const objects::Object can = MakeObject(
-      {objects::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
+      {geometry::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
   const GraspSimulator sim(can, barrett);
   const auto approaches = ApproachGrid::Parse("5x5x3", false).All();
   std::vector<GraspOutcome> serial;

@@ -9,12 +9,14 @@
 #include <random>
 #include <set>
 
+#include "graspx/geometry/shape.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::planner {
 namespace {
+
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
 
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
@@ -256,7 +258,7 @@ TEST(EvaluateRobustness, RejectsBadOptions) {
 
 // --- Real kinematic sweeps --------------------------------------------------
 
-objects::Object MakeObject(const std::vector<objects::Primitive>& prims, const std::string& name) {
+objects::Object MakeObject(const std::vector<geometry::Shape>& prims, const std::string& name) {
   objects::Object::Spec spec;
   spec.name = name;
   spec.model = "primitive";
@@ -295,7 +297,7 @@ class KinematicSweep : public ::testing::Test {
 
 TEST_F(KinematicSweep, CylinderZeroErrorReproducesLargeErrorFailsAndThreadsAgree) {
   const objects::Object can = MakeObject(
-      {objects::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
+      {geometry::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
   const GraspSimulator sim(can, barrett);
   const std::vector<RobustGrasp> grasps = ForceClosureGrasps(sim, "wrap", "5x6x3", 6);
   ASSERT_GE(grasps.size(), 3u);
@@ -348,7 +350,7 @@ TEST_F(KinematicSweep, SymmetricObjectsTolerateAnyRotation) {
   // through the object's centre changes nothing, so a grasp holds at every
   // angle up to pi.
   const objects::Object can = MakeObject(
-      {objects::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
+      {geometry::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
   const objects::Object orange = objects::LoadObject("orange", "primitive");
   struct Case {
     const objects::Object* object;
@@ -380,7 +382,7 @@ TEST_F(KinematicSweep, BoxRotationToleranceIsWhereTheSimulatorFirstFails) {
   // Not symmetric: the tolerance found must agree with direct simulation at
   // the tolerance and one step beyond.
   const objects::Object box = MakeObject(
-      {objects::Box(0.05, 0.16, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "box");
+      {geometry::Box(0.05, 0.16, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "box");
   const GraspSimulator sim(box, barrett);
   std::vector<RobustGrasp> grasps = ForceClosureGrasps(sim, "wrap", "5x4x3", 3);
   ASSERT_FALSE(grasps.empty());

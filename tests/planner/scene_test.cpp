@@ -18,6 +18,8 @@
 namespace graspx::planner {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes and meshes
+
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
@@ -89,17 +91,21 @@ std::vector<std::pair<int, Vector3d>> HandSamples(const hands::HandModel& hand, 
     for (const auto& s : hand.link(l).collision) {
       Vector3d half = Vector3d::Zero();
       switch (s.kind) {
-        case hands::Shape::kBox:
+        case geometry::ShapeKind::kBox:
           half = 0.5 * s.size;
           break;
-        case hands::Shape::kCylinder:
+        case geometry::ShapeKind::kCylinder:
           half = Vector3d(s.size.x(), s.size.x(), 0.5 * s.size.z());
           break;
-        case hands::Shape::kSphere:
+        case geometry::ShapeKind::kSphere:
           half = Vector3d::Constant(s.size.x());
           break;
-        case hands::Shape::kCapsule:
+        case geometry::ShapeKind::kCapsule:
           half = Vector3d(s.size.x(), s.size.x(), 0.5 * s.size.z() + s.size.x());
+          break;
+        case geometry::ShapeKind::kCone:
+        case geometry::ShapeKind::kTube:
+          ADD_FAILURE() << "hand links have no cones or tubes";
           break;
       }
       const Eigen::Vector3i n = (2 * half / step).array().ceil().cast<int>().max(1);
@@ -114,21 +120,23 @@ std::vector<std::pair<int, Vector3d>> HandSamples(const hands::HandModel& hand, 
             double depth = (half - p.cwiseAbs()).minCoeff();
             const double r = s.size.x();
             switch (s.kind) {
-              case hands::Shape::kBox:
+              case geometry::ShapeKind::kBox:
                 break;
-              case hands::Shape::kCylinder:
+              case geometry::ShapeKind::kCylinder:
                 depth = std::min(r - std::hypot(p.x(), p.y()), half.z() - std::abs(p.z()));
                 break;
-              case hands::Shape::kSphere:
+              case geometry::ShapeKind::kSphere:
                 depth = r - p.norm();
                 break;
-              case hands::Shape::kCapsule: {
+              case geometry::ShapeKind::kCapsule: {
                 const double h = 0.5 * s.size.z();
                 depth = r - (p - Vector3d(0, 0, std::clamp(p.z(), -h, h))).norm();
                 break;
               }
+              default:
+                break;
             }
-            if (depth >= -1e-12 && depth <= step) pts.emplace_back(l, s.X_LS * p);
+            if (depth >= -1e-12 && depth <= step) pts.emplace_back(l, s.X_FS * p);
           }
         }
       }

@@ -43,20 +43,20 @@ nlohmann::json Vec3Json(const Eigen::Vector3d& v);
 
 /// Triangulated collision geometry of a hand with joint positions `q`
 /// placed at X_WH, in W.
-objects::TriangleMesh HandMesh(const hands::HandModel& hand, const Eigen::VectorXd& q,
-                               const Eigen::Isometry3d& X_WH);
+geometry::TriangleMesh HandMesh(const hands::HandModel& hand, const Eigen::VectorXd& q,
+                                const Eigen::Isometry3d& X_WH);
 /// An object's surface placed at X_WO, in W.
-objects::TriangleMesh ObjectMesh(const objects::Object& object, const Eigen::Isometry3d& X_WO);
+geometry::TriangleMesh ObjectMesh(const objects::Object& object, const Eigen::Isometry3d& X_WO);
 /// A table top: a 1.2 m x 1.2 m x 0.02 m slab centred under (x, y) with its
 /// top at z = height.
-objects::TriangleMesh TableMesh(double x, double y, double height);
+geometry::TriangleMesh TableMesh(double x, double y, double height);
 /// Appends `b` to `a`.
-void AppendMesh(objects::TriangleMesh* a, const objects::TriangleMesh& b);
+void AppendMesh(geometry::TriangleMesh* a, const geometry::TriangleMesh& b);
 
 /// Writes a mesh file (format from the extension: .obj, .ply, .stl, .glb,
 /// .gltf). Writes to a temporary file first and renames it, so a failed
 /// export leaves nothing half-written.
 /// @throws std::invalid_argument naming the file on failure.
-void ExportMesh(const objects::TriangleMesh& mesh, const std::filesystem::path& path);
+void ExportMesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& path);
 
 }  // namespace graspx::cli

@@ -21,7 +21,7 @@ namespace graspx::dynamics {
 /// Pieces are ordered by cell index (x, then y, then z), points by mesh
 /// vertex index: deterministic.
 /// @throws std::invalid_argument if `cell` is not finite and > 0.
-std::vector<std::vector<Eigen::Vector3d>> ConvexPieces(const objects::TriangleMesh& mesh,
+std::vector<std::vector<Eigen::Vector3d>> ConvexPieces(const geometry::TriangleMesh& mesh,
                                                        double cell);
 
 /// The cell size ExecuteGrasp uses for a mesh object whose bounding box has

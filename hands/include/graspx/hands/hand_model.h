@@ -23,19 +23,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace graspx::hands {
+#include "graspx/geometry/shape.h"
 
-/// A collision primitive rigidly attached to a link.
-struct Shape {
-  enum Kind { kBox, kCylinder, kSphere, kCapsule };
-  Kind kind = kBox;
-  /// kBox: full extents (x, y, z). kCylinder / kCapsule: (radius, radius,
-  /// length along z_S); for a capsule `length` is the distance between the two
-  /// hemisphere centres (the cylindrical part). kSphere: (r, r, r). Metres.
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  /// Pose of the shape frame S (centred on the shape) in the link frame L.
-  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
-};
+namespace graspx::hands {
 
 /// A rectangular tactile sensor patch on a link surface.
 struct TactileSensor {
@@ -52,8 +42,10 @@ struct Link {
   std::string name;
   /// Index of the joint whose child this link is; -1 for the root link.
   int parent_joint = -1;
-  /// Collision geometry in the link frame.
-  std::vector<Shape> collision;
+  /// Collision geometry: shapes placed in the link frame L (X_FS = X_LS).
+  /// Boxes, cylinders, spheres and capsules (URDF collision elements and the
+  /// description's capsules).
+  std::vector<geometry::Shape> collision;
   /// Mass (kg).
   double mass = 0.0;
   /// Centre of mass in the link frame (m).

@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "graspx/geometry/shape.h"
 #include "graspx/objects/mesh.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::objects {
 
@@ -20,7 +20,7 @@ struct MassProperties {
 };
 
 /// Exact mass properties of one primitive of uniform `density` (kg/m^3).
-MassProperties PrimitiveMassProperties(const Primitive& primitive, double density);
+MassProperties PrimitiveMassProperties(const geometry::Shape& primitive, double density);
 
 /// Sum of bodies (parallel-axis theorem). Overlapping parts are simply summed
 /// (their common volume counts twice): compositions should not overlap much.
@@ -30,15 +30,11 @@ MassProperties Combine(const std::vector<MassProperties>& parts);
 /// Mass properties of the solid enclosed by a closed, outward-oriented mesh
 /// (divergence theorem, exact for the polyhedron).
 /// @throws std::invalid_argument if the enclosed (signed) volume is not > 0.
-MassProperties MeshMassProperties(const TriangleMesh& mesh, double density);
-
-/// Signed enclosed volume (m^3) by the divergence theorem (positive for a
-/// closed outward-oriented mesh).
-double SignedVolume(const TriangleMesh& mesh);
+MassProperties MeshMassProperties(const geometry::TriangleMesh& mesh, double density);
 
 /// Convex hull of the vertices (qhull), as a closed outward mesh.
 /// @throws std::invalid_argument if the points are degenerate (flat, < 4).
-TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points);
+geometry::TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points);
 
 /// Returns `props` with all masses/inertias rescaled to total mass `mass`.
 MassProperties WithMass(const MassProperties& props, double mass);

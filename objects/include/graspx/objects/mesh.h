@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Triangle meshes: loading (assimp), saving, watertightness.
+/// Triangle mesh files: loading and saving with assimp (the mesh type and its
+/// pure functions are in geometry/triangle_mesh.h).
 
 #include <cstddef>
 #include <filesystem>
@@ -10,17 +11,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "graspx/geometry/triangle_mesh.h"
+
 namespace graspx::objects {
-
-/// An indexed triangle mesh. Vertices in metres, in whatever frame the owner
-/// documents (for an Object: the object frame O). Triangles are vertex index
-/// triples, counter-clockwise seen from outside (normals point outward).
-struct TriangleMesh {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;
-
-  std::size_t num_triangles() const { return triangles.size(); }
-};
 
 /// What LoadMesh found in a file.
 struct MeshLoadReport {
@@ -55,40 +48,13 @@ struct MeshLoadReport {
 ///   unreadable, empty, garbage or truncated, has no triangles (after
 ///   dropping degenerates), has a NaN/Inf vertex, or `scale_to_m` is not
 ///   finite and > 0.
-TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m = 1.0,
-                      MeshLoadReport* report = nullptr);
+geometry::TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m = 1.0,
+                                MeshLoadReport* report = nullptr);
 
 /// Writes `mesh` with assimp's exporter; the format is chosen from the
 /// extension: .obj, .ply, .stl, .glb, .gltf.
 /// @throws std::invalid_argument for an unknown extension, an invalid mesh
 ///   (index out of range), or when the file cannot be written.
-void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path);
-
-/// Merges vertices with exactly identical coordinates (no tolerance) and
-/// re-indexes triangles; triangles are kept in order (none dropped).
-TriangleMesh WeldExactDuplicates(const TriangleMesh& mesh);
-
-/// True when every undirected edge is used by exactly two triangles, once in
-/// each direction (closed, manifold at edges, consistently oriented), either
-/// by the mesh's own indices or after welding exactly-equal positions (so a
-/// triangle soup of a closed surface counts as watertight too). Triangles with
-/// a repeated index make it false. An empty mesh is not watertight.
-bool IsWatertight(const TriangleMesh& mesh);
-
-/// Throws std::invalid_argument (mentioning `what`) if an index is out of
-/// range or a vertex is NaN/Inf.
-void ValidateMesh(const TriangleMesh& mesh, const std::string& what);
-
-/// p_B = X_BA * p_A for every vertex (mesh given in frame A, returned in B).
-TriangleMesh Transformed(const TriangleMesh& mesh_A, const Eigen::Isometry3d& X_BA);
-
-/// Appends `src` to `*dst` (indices shifted).
-void Append(const TriangleMesh& src, TriangleMesh* dst);
-
-/// Axis-aligned bounds of the vertices. @throws std::invalid_argument if empty.
-void BoundingBox(const TriangleMesh& mesh, Eigen::Vector3d* min, Eigen::Vector3d* max);
-
-/// Total surface area (m^2).
-double SurfaceArea(const TriangleMesh& mesh);
+void SaveMesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& path);
 
 }  // namespace graspx::objects

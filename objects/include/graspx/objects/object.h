@@ -10,9 +10,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "graspx/geometry/shape.h"
 #include "graspx/objects/mass_properties.h"
 #include "graspx/objects/mesh.h"
-#include "graspx/objects/primitive.h"
 
 namespace graspx::objects {
 
@@ -50,23 +50,23 @@ class Object {
   /// A composition of primitives, given in frame F.
   /// @throws std::invalid_argument for an empty list, an invalid primitive, or
   ///   a non-positive/non-finite density or negative mass.
-  static Object FromPrimitives(const std::vector<Primitive>& primitives_F, const Spec& spec);
+  static Object FromPrimitives(const std::vector<geometry::Shape>& primitives_F, const Spec& spec);
 
   /// A mesh object, given in frame F (see LoadMesh for `report`).
   /// @throws std::invalid_argument for an invalid/empty mesh or density.
-  static Object FromMesh(const TriangleMesh& mesh_F, const Spec& spec,
+  static Object FromMesh(const geometry::TriangleMesh& mesh_F, const Spec& spec,
                          const MeshLoadReport& report = {});
 
   const std::string& name() const;
   const std::string& model() const;
   /// Primitives in O (empty for mesh objects).
-  const std::vector<Primitive>& primitives() const;
+  const std::vector<geometry::Shape>& primitives() const;
   bool is_mesh() const;
   /// The mesh in O. @throws std::logic_error if !is_mesh().
-  const TriangleMesh& mesh() const;
+  const geometry::TriangleMesh& mesh() const;
   /// Triangulated surface in O: the mesh itself, or the union of the primitive
   /// triangulations (48 segments) for compositions.
-  const TriangleMesh& surface() const;
+  const geometry::TriangleMesh& surface() const;
   const MassProperties& mass_properties() const;
   double density() const;  ///< kg/m^3
   double mass() const;     ///< kg

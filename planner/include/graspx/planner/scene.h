@@ -18,7 +18,7 @@
 /// joints. The checker certifies that this motion keeps every hand link at
 /// least `clearance` away from every obstacle (every scene object but the
 /// target, and every box), by conservative advancement on certified GJK
-/// lower bounds (planner/src/convex.h): along the straight path, and, for
+/// lower bounds (geometry/convex.h): along the straight path, and, for
 /// the closing, over the whole box of joint configurations between the
 /// preshape and the final joints (every joint anywhere between its two end
 /// values), which holds the simulator's closing path whatever the timing

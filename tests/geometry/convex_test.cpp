@@ -1,13 +1,16 @@
 // Certified convex distances (GJK) and mesh distances (AABB tree), checked
 // against closed forms and brute-force references.
-#include "../../planner/src/convex.h"
+#include "graspx/geometry/convex.h"
+#include "graspx/geometry/mesh_tree.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-namespace graspx::planner::geometry {
+namespace graspx::geometry {
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
 namespace {
 
 double PointBoxDistance(const Vector3d& p, const Vector3d& half) {

@@ -1,4 +1,4 @@
-#include "convex.h"
+#include "graspx/geometry/convex.h"
 
 #include <algorithm>
 #include <array>
@@ -6,13 +6,17 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
-namespace graspx::planner::geometry {
+namespace graspx::geometry {
 namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Vector3d WorldSupport(const Placed& p, const Vector3d& d) {
+Vector3d WorldSupport(const PlacedConvex& p, const Vector3d& d) {
   return p.X * p.shape->CoreSupport(p.X.linear().transpose() * d);
 }
 
@@ -164,15 +168,6 @@ bool ClosestOnSimplex(std::array<Vertex, 4>& s, int& n, std::array<double, 4>& l
   return true;
 }
 
-double AabbDistance(const Vector3d& lo1, const Vector3d& hi1, const Vector3d& lo2,
-                    const Vector3d& hi2) {
-  double d2 = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double g = std::max({0.0, lo1(i) - hi2(i), lo2(i) - hi1(i)});
-    d2 += g * g;
-  }
-  return std::sqrt(d2);
-}
 
 }  // namespace
 
@@ -283,7 +278,7 @@ double Convex::BoundingRadius() const {
   return r + margin;
 }
 
-void Bounds(const Placed& a, Vector3d* lo, Vector3d* hi) {
+void Bounds(const PlacedConvex& a, Vector3d* lo, Vector3d* hi) {
   for (int i = 0; i < 3; ++i) {
     const Vector3d e = Vector3d::Unit(i);
     (*hi)(i) = WorldSupport(a, e)(i) + a.shape->margin;
@@ -291,7 +286,7 @@ void Bounds(const Placed& a, Vector3d* lo, Vector3d* hi) {
   }
 }
 
-Distance ConvexDistance(const Placed& a, const Placed& b, double tolerance) {
+Distance ConvexDistance(const PlacedConvex& a, const PlacedConvex& b, double tolerance) {
   std::array<Vertex, 4> s;
   std::array<double, 4> lambda{1, 0, 0, 0};
   int n = 0;
@@ -362,144 +357,23 @@ Distance ConvexDistance(const Placed& a, const Placed& b, double tolerance) {
   return r;
 }
 
-MeshTree::MeshTree(const std::vector<Vector3d>& vertices,
-                   const std::vector<Eigen::Vector3i>& triangles) {
-  tris_.reserve(triangles.size());
-  for (const auto& t : triangles) {
-    tris_.push_back(Convex::Triangle(vertices[t(0)], vertices[t(1)], vertices[t(2)]));
-    tri_lo_.push_back(vertices[t(0)].cwiseMin(vertices[t(1)]).cwiseMin(vertices[t(2)]));
-    tri_hi_.push_back(vertices[t(0)].cwiseMax(vertices[t(1)]).cwiseMax(vertices[t(2)]));
-  }
-  order_.resize(tris_.size());
-  std::iota(order_.begin(), order_.end(), 0);
-  nodes_.reserve(2 * tris_.size() / 2 + 1);
-  if (!tris_.empty()) Build(0, static_cast<int>(tris_.size()));
-}
-
-int MeshTree::Build(int begin, int end) {
-  Node node;
-  node.lo = Vector3d::Constant(kInf);
-  node.hi = Vector3d::Constant(-kInf);
-  for (int i = begin; i < end; ++i) {
-    node.lo = node.lo.cwiseMin(tri_lo_[order_[i]]);
-    node.hi = node.hi.cwiseMax(tri_hi_[order_[i]]);
-  }
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.push_back(node);
-  if (end - begin <= 4) {
-    nodes_[index].begin = begin;
-    nodes_[index].end = end;
-    return index;
-  }
-  int axis = 0;
-  (node.hi - node.lo).maxCoeff(&axis);
-  const int mid = (begin + end) / 2;
-  std::nth_element(
-      order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int x, int y) {
-        return tri_lo_[x](axis) + tri_hi_[x](axis) < tri_lo_[y](axis) + tri_hi_[y](axis);
-      });
-  const int left = Build(begin, mid);
-  const int right = Build(mid, end);
-  nodes_[index].left = left;
-  nodes_[index].right = right;
-  return index;
-}
-
-Distance MeshTree::Query(const Placed& a, double cutoff, double slack) const {
-  Distance best;
-  best.distance = kInf;
-  best.lower_bound = cutoff;
-  if (nodes_.empty()) return best;
-  Vector3d lo, hi;
-  Bounds(a, &lo, &hi);
-  double best_upper = cutoff;
-  double best_lower = cutoff;
-  const double keep = 1.0 - slack;
-  int stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    double dn = AabbDistance(lo, hi, node.lo, node.hi);
-    if (dn < keep * best_upper && node.left >= 0 && std::isfinite(best_upper)) {
-      // The shape's axis-aligned box is loose for rotated shapes: bound the
-      // node by the exact distance between the shape and the node's box.
-      Convex box;
-      box.kind = Convex::kBox;
-      box.half = 0.5 * (node.hi - node.lo);
-      Isometry3d X = Isometry3d::Identity();
-      X.translation() = 0.5 * (node.hi + node.lo);
-      const Distance db = ConvexDistance(a, Placed{&box, X}, 1e-6);
-      if (!db.intersecting) dn = std::max(dn, db.lower_bound);
-    }
-    if (dn >= keep * best_upper) {
-      best_lower = std::min(best_lower, dn);
-      continue;
-    }
-    if (node.left < 0) {
-      for (int i = node.begin; i < node.end; ++i) {
-        const int t = order_[i];
-        const double dt = AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]);
-        if (dt >= keep * best_upper) {
-          best_lower = std::min(best_lower, dt);
-          continue;
-        }
-        const Distance d = ConvexDistance(a, Placed{&tris_[t], Isometry3d::Identity()});
-        best_lower = std::min(best_lower, d.lower_bound);
-        if (d.distance < best_upper || (d.intersecting && !best.intersecting)) {
-          best_upper = d.distance;
-          best = d;
-          best.triangle = t;
-        }
-      }
-      continue;
-    }
-    // Visit the nearer child first.
-    const Node& l = nodes_[node.left];
-    const Node& r = nodes_[node.right];
-    const double dl = AabbDistance(lo, hi, l.lo, l.hi);
-    const double dr = AabbDistance(lo, hi, r.lo, r.hi);
-    if (top + 2 > 128) continue;  // cannot happen for a balanced tree of < 2^60 leaves
-    if (dl <= dr) {
-      stack[top++] = node.right;
-      stack[top++] = node.left;
-    } else {
-      stack[top++] = node.left;
-      stack[top++] = node.right;
-    }
-  }
-  best.lower_bound = std::min(best_lower, best.distance);
-  return best;
-}
-
-Convex HandConvex(const hands::Shape& s) {
+Convex ConvexOf(const Shape& s) {
   switch (s.kind) {
-    case hands::Shape::kBox:
+    case ShapeKind::kBox:
       return Convex::Box(s.size);
-    case hands::Shape::kCylinder:
+    case ShapeKind::kCylinder:
       return Convex::Cylinder(s.size.x(), s.size.z());
-    case hands::Shape::kSphere:
+    case ShapeKind::kSphere:
       return Convex::Sphere(s.size.x());
-    case hands::Shape::kCapsule:
+    case ShapeKind::kCapsule:
       return Convex::Capsule(s.size.x(), s.size.z());
+    case ShapeKind::kCone:
+      return Convex::Frustum(s.size.x(), s.size.y(), s.size.z());
+    case ShapeKind::kTube:
+      break;
   }
-  throw std::invalid_argument("unknown hand collision shape kind");
+  throw std::invalid_argument("ConvexOf: a " + std::string(ToString(s.kind)) +
+                              " is not convex");
 }
 
-Convex PrimitiveConvex(const objects::Primitive& p) {
-  switch (p.kind) {
-    case objects::PrimitiveKind::kBox:
-      return Convex::Box(p.size);
-    case objects::PrimitiveKind::kCylinder:
-      return Convex::Cylinder(p.size.x(), p.size.z());
-    case objects::PrimitiveKind::kSphere:
-      return Convex::Sphere(p.size.x());
-    case objects::PrimitiveKind::kCapsule:
-      return Convex::Capsule(p.size.x(), p.size.z());
-    case objects::PrimitiveKind::kCone:
-      return Convex::Frustum(p.size.x(), p.size.y(), p.size.z());
-  }
-  throw std::invalid_argument("unknown primitive kind");
-}
-
-}  // namespace graspx::planner::geometry
+}  // namespace graspx::geometry
