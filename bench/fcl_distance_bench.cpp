@@ -1,7 +1,7 @@
 // Cost of one separated distance query between a hand-link shape and an
 // object shape: FCL 0.7's fcl::distance in the configurations that
 // tests/planner/fcl_accuracy_test.cpp measures, against graspx's certified
-// GJK (planner/src/convex.h). The figures are quoted in
+// GJK (geometry/convex.h). The figures are quoted in
 // docs/dependencies.md. Pool: 256 random separated poses per pair, the same
 // shapes as the accuracy test.
 #include <cstdio>
@@ -17,14 +17,14 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "../planner/src/convex.h"
+#include "graspx/geometry/convex.h"
 
 namespace {
 
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
-using graspx::planner::geometry::Convex;
-using graspx::planner::geometry::ConvexDistance;
+using graspx::geometry::Convex;
+using graspx::geometry::ConvexDistance;
 
 volatile double g_sink = 0.0;
 

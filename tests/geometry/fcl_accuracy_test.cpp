@@ -33,10 +33,13 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "../../planner/src/convex.h"
+#include "graspx/geometry/convex.h"
 
-namespace graspx::planner::geometry {
+namespace graspx::geometry {
 namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
 
 // ---- closed forms -----------------------------------------------------------
 
@@ -311,4 +314,4 @@ TEST_F(FclAccuracy, DefaultToleranceOverEstimatesCurvedPairs) {
 }
 
 }  // namespace
-}  // namespace graspx::planner::geometry
+}  // namespace graspx::geometry
