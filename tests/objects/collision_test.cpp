@@ -18,6 +18,7 @@
 namespace graspx::objects {
 namespace {
 
+using namespace graspx::geometry;  // NOLINT: shapes
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
