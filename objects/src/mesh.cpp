@@ -22,6 +22,8 @@
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 
+#include "isolated.h"
+
 namespace graspx::objects {
 
 using geometry::TriangleMesh;
@@ -124,24 +126,11 @@ void SilenceAssimp() {
   std::call_once(once, [] { Assimp::DefaultLogger::kill(); });
 }
 
-}  // namespace
-
-TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
-                      MeshLoadReport* report) {
+/// The import itself (assimp, weld, compact): run in a child process by
+/// LoadMesh.
+TriangleMesh ImportMesh(const std::filesystem::path& path, double scale_to_m,
+                        MeshLoadReport* report) {
   const std::string file = path.string();
-  if (!(std::isfinite(scale_to_m) && scale_to_m > 0)) {
-    throw std::invalid_argument("mesh '" + file + "': scale must be finite and > 0");
-  }
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    throw std::invalid_argument("mesh file '" + file + "' does not exist");
-  }
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::invalid_argument("mesh file '" + file + "' is not a regular file");
-  }
-  if (std::filesystem::file_size(path, ec) == 0) {
-    throw std::invalid_argument("mesh file '" + file + "' is empty");
-  }
   SilenceAssimp();
   Assimp::Importer importer;
   // No aiProcess_JoinIdenticalVertices (see mesh.h: we weld exact positions).
@@ -227,6 +216,120 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
   }
   if (report != nullptr) *report = std::move(rep);
   return compact;
+}
+
+// --- The child's answer: the mesh and the report as bytes. ------------------
+template <typename T>
+void Put(std::string* out, const T& value) {
+  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+void PutString(std::string* out, const std::string& s) {
+  Put<std::uint64_t>(out, s.size());
+  out->append(s);
+}
+
+class Reader {
+ public:
+  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
+  template <typename T>
+  T Get() {
+    T value;
+    Take(&value, sizeof(T));
+    return value;
+  }
+  std::string GetString() {
+    std::string s(Count(1), '\0');
+    Take(s.data(), s.size());
+    return s;
+  }
+  /// A count of items of `item_bytes` each, checked against what is left.
+  std::size_t Count(std::size_t item_bytes) {
+    const auto n = Get<std::uint64_t>();
+    if (n > (bytes_.size() - at_) / item_bytes)
+      throw std::runtime_error("mesh import: short answer");
+    return static_cast<std::size_t>(n);
+  }
+  void Take(void* to, std::size_t n) {
+    if (n > bytes_.size() - at_) throw std::runtime_error("mesh import: short answer");
+    std::memcpy(to, bytes_.data() + at_, n);
+    at_ += n;
+  }
+
+ private:
+  const std::string& bytes_;
+  std::size_t at_ = 0;
+};
+
+std::string Serialize(const TriangleMesh& mesh, const MeshLoadReport& rep) {
+  std::string out;
+  Put<std::uint64_t>(&out, mesh.vertices.size());
+  out.append(reinterpret_cast<const char*>(mesh.vertices.data()),
+             mesh.vertices.size() * sizeof(Vector3d));
+  Put<std::uint64_t>(&out, mesh.triangles.size());
+  out.append(reinterpret_cast<const char*>(mesh.triangles.data()),
+             mesh.triangles.size() * sizeof(Vector3i));
+  for (std::size_t n : {rep.input_triangles, rep.input_vertices, rep.dropped_degenerate,
+                        rep.zero_area_triangles, rep.dropped_non_triangles, rep.num_meshes}) {
+    Put<std::uint64_t>(&out, n);
+  }
+  Put<std::uint8_t>(&out, rep.index_preserving);
+  Put<std::uint8_t>(&out, rep.watertight);
+  Put<std::uint64_t>(&out, rep.warnings.size());
+  for (const std::string& w : rep.warnings) PutString(&out, w);
+  return out;
+}
+
+TriangleMesh Deserialize(const std::string& bytes, MeshLoadReport* rep) {
+  Reader in(bytes);
+  TriangleMesh mesh;
+  mesh.vertices.resize(in.Count(sizeof(Vector3d)));
+  in.Take(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vector3d));
+  mesh.triangles.resize(in.Count(sizeof(Vector3i)));
+  in.Take(mesh.triangles.data(), mesh.triangles.size() * sizeof(Vector3i));
+  for (std::size_t* n :
+       {&rep->input_triangles, &rep->input_vertices, &rep->dropped_degenerate,
+        &rep->zero_area_triangles, &rep->dropped_non_triangles, &rep->num_meshes}) {
+    *n = static_cast<std::size_t>(in.Get<std::uint64_t>());
+  }
+  rep->index_preserving = in.Get<std::uint8_t>() != 0;
+  rep->watertight = in.Get<std::uint8_t>() != 0;
+  rep->warnings.resize(in.Count(sizeof(std::uint64_t)));
+  for (std::string& w : rep->warnings) w = in.GetString();
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh LoadMesh(const std::filesystem::path& path, double scale_to_m,
+                      MeshLoadReport* report) {
+  const std::string file = path.string();
+  if (!(std::isfinite(scale_to_m) && scale_to_m > 0)) {
+    throw std::invalid_argument("mesh '" + file + "': scale must be finite and > 0");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw std::invalid_argument("mesh file '" + file + "' does not exist");
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument("mesh file '" + file + "' is not a regular file");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) {
+    throw std::invalid_argument("mesh file '" + file + "' is empty");
+  }
+  // assimp crashes, hangs or allocates without bound on some malformed
+  // files: import in a child process (isolated.h).
+  const std::string bytes = internal::RunIsolated(
+      [&] {
+        MeshLoadReport rep;
+        const TriangleMesh mesh = ImportMesh(path, scale_to_m, &rep);
+        return Serialize(mesh, rep);
+      },
+      internal::ImportLimits(static_cast<std::size_t>(size)), "mesh file '" + file + "'");
+  MeshLoadReport rep;
+  TriangleMesh mesh = Deserialize(bytes, &rep);
+  if (report != nullptr) *report = std::move(rep);
+  return mesh;
 }
 
 void SaveMesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
