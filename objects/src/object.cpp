@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "collision_cache.h"
@@ -52,6 +53,37 @@ Isometry3d Recentre(const Vector3d& min_F, const Vector3d& max_F) {
   return X;
 }
 
+/// Refuses objects whose size the planner cannot handle: a largest bounding
+/// box extent outside [kMinExtent, kMaxExtent] (1 um, 1 km) (an object in millimetres read
+/// as metres is 1000x too large), or mass properties that are not finite
+/// (e.g. a 1e200 m radius overflows the volume).
+constexpr double kMinExtent = 1e-6;  // m
+constexpr double kMaxExtent = 1e3;   // m
+
+std::string Number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", x);
+  return buffer;
+}
+
+void CheckSize(const std::string& what, const Vector3d& bbox_min, const Vector3d& bbox_max,
+               const MassProperties& mp, double max_radius) {
+  const double extent = (bbox_max - bbox_min).maxCoeff();
+  if (!(extent >= kMinExtent && extent <= kMaxExtent)) {
+    throw std::invalid_argument(
+        what + " is " + Number(extent) + " m across (largest bounding-box extent); objects " +
+        "must be between " + Number(kMinExtent) + " and " + Number(kMaxExtent) + " m" +
+        (extent > kMaxExtent ? " (a mesh in millimetres? use --units mm)" : ""));
+  }
+  const bool finite = std::isfinite(mp.volume) && std::isfinite(mp.mass) && mp.p_OScm.allFinite() &&
+                      mp.I_SScm_O.allFinite() && std::isfinite(max_radius);
+  if (!finite || !(mp.volume > 0) || !(mp.mass > 0) || !(max_radius > 0)) {
+    throw std::invalid_argument(what +
+                                ": volume, mass, centre of mass or inertia is not finite and "
+                                "positive (degenerate or out-of-range geometry)");
+  }
+}
+
 }  // namespace
 
 Object Object::FromPrimitives(const std::vector<geometry::Shape>& primitives_F, const Spec& spec) {
@@ -95,6 +127,8 @@ Object Object::FromPrimitives(const std::vector<geometry::Shape>& primitives_F, 
     d->max_radius =
         std::max(d->max_radius, geometry::MaxDistanceFrom(p, d->mass_properties.p_OScm));
   }
+  CheckSize("object '" + spec.name + "'", d->bbox_min, d->bbox_max, d->mass_properties,
+            d->max_radius);
   d->watertight = true;
   Object o;
   o.data_ = std::move(d);
@@ -146,6 +180,7 @@ Object Object::FromMesh(const TriangleMesh& mesh_F, const Spec& spec,
   for (const Vector3d& v : d->mesh.vertices) {
     d->max_radius = std::max(d->max_radius, (v - d->mass_properties.p_OScm).norm());
   }
+  CheckSize(what, d->bbox_min, d->bbox_max, d->mass_properties, d->max_radius);
   Object o;
   o.data_ = std::move(d);
   o.collision_ = internal::NewCollisionCache();
