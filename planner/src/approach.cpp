@@ -13,6 +13,14 @@ ApproachGrid ApproachGrid::Default(bool precision) {
   return grid;
 }
 
+namespace {
+
+/// Largest grid Parse accepts: a sweep is held in memory as a list of
+/// approaches (docs/reliability.md, resource limits).
+constexpr long long kMaxApproaches = 10'000'000;
+
+}  // namespace
+
 ApproachGrid ApproachGrid::Parse(const std::string& spec, bool precision) {
   std::vector<int> parts;
   std::string token;
@@ -40,6 +48,15 @@ ApproachGrid ApproachGrid::Parse(const std::string& spec, bool precision) {
   grid.n_phi = parts[1];
   grid.n_psi = parts[2];
   if (parts.size() == 4 && precision) grid.n_retract = parts[3];
+  // The product of four counts up to 1000 overflows int (size()); and a sweep
+  // is held in memory as a list of approaches: bound it.
+  const long long total = static_cast<long long>(grid.n_theta) * grid.n_phi * grid.n_psi *
+                          static_cast<long long>(grid.n_retract);
+  if (total > kMaxApproaches) {
+    throw std::invalid_argument("--grid '" + spec + "': " + std::to_string(total) +
+                                " approaches; a sweep has at most " +
+                                std::to_string(kMaxApproaches));
+  }
   return grid;
 }
 
