@@ -13,6 +13,9 @@ foreach(src ${test_sources})
     # The CLI tests read the databases they build with sqlite3.
     target_link_libraries(${target} PRIVATE graspx_cli SQLite::SQLite3)
     add_dependencies(${target} graspx)
+  elseif(folder STREQUAL "hostile")  # runs the executable on tests/hostile/
+    target_link_libraries(${target} PRIVATE SQLite::SQLite3)
+    add_dependencies(${target} graspx)
   else()
     # White-box tests may use what the library's implementation uses (its
     # private dependencies: FCL, SQLite, ...), as they include its src/.
