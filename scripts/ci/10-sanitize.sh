@@ -7,8 +7,12 @@
 # UBSan or LSan report fails the test that produced it: UBSan is built
 # -fno-sanitize-recover, ASan/LSan exit non-zero. The only suppressions are
 # third-party leaks, listed and explained in scripts/sanitizers/lsan.supp.
-#   bash scripts/ci/10-sanitize.sh             build + run everything
+#   bash scripts/ci/10-sanitize.sh             build + run the suite
 #   bash scripts/ci/10-sanitize.sh -R Build    extra arguments go to ctest
+# Without arguments the hostile corpus and the machine-failure tests are
+# left out (-E): they spawn graspx hundreds of times (~3 s each under ASan)
+# and would double the stage; stage 20 replays the same corpus through the
+# fuzz targets under ASan in process, and stage 40 runs the failure tests.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 build_dir="${GRASPX_SANITIZE_BUILD_DIR:-$here/build-sanitize}"
@@ -28,5 +32,6 @@ cmake --build "$build_dir" -j "$jobs"
 echo "sanitize: built in $((SECONDS - start)) s"
 start=$SECONDS
 cd "$build_dir"
+if [ "$#" -eq 0 ]; then set -- -E '^Corpus/Hostile|^HostileCorpus|^MachineFailures'; fi
 ctest --output-on-failure -j "$jobs" --timeout 900 "$@"
 echo "sanitize: tests ran in $((SECONDS - start)) s"
