@@ -4,7 +4,8 @@
 /// paths), and the error contract of interface.md as an oracle.
 ///
 /// Contract: malformed input is reported by an exception that `graspx`
-/// prints as `graspx: error:` and exit 2 (std::invalid_argument, or
+/// prints as `graspx: error:` and exit 2 (core::InputError,
+/// std::invalid_argument, or
 /// nlohmann::json::exception, see cli/src/main.cpp). Any other exception
 /// would become exit 1 ("internal"), a crash or hang is a signal: the
 /// fuzzer reports all of those (abort with the exception's message).
@@ -20,6 +21,8 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "graspx/core/input_error.h"
 
 namespace graspx::fuzz {
 
@@ -58,6 +61,7 @@ template <typename F>
 void ExpectCleanError(F&& load) {
   try {
     load();
+  } catch (const core::InputError&) {
   } catch (const std::invalid_argument&) {
   } catch (const nlohmann::json::exception&) {
   } catch (const std::exception& e) {

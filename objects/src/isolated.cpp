@@ -1,6 +1,8 @@
 // Running an untrusted parser in a forked child process (see isolated.h).
 #include "isolated.h"
 
+#include "graspx/core/input_error.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -64,6 +66,8 @@ void WriteAll(int fd, const char* data, std::size_t size) {
   std::string answer;
   try {
     answer = std::string(1, kOk) + work();
+  } catch (const core::InputError& e) {
+    answer = std::string(1, kBadInput) + e.what();
   } catch (const std::invalid_argument& e) {
     answer = std::string(1, kBadInput) + e.what();
   } catch (const std::bad_alloc&) {
