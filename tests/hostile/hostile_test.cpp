@@ -85,6 +85,31 @@ std::map<std::string, std::string> Snapshot(const fs::path& dir) {
   return files;
 }
 
+/// What differs between two snapshots ("" if nothing): file names and
+/// sizes, never the contents (databases are binary and large).
+std::string Changes(const std::map<std::string, std::string>& before,
+                    const std::map<std::string, std::string>& after) {
+  std::string out;
+  for (const auto& [name, bytes] : before) {
+    auto it = after.find(name);
+    if (it == after.end()) {
+      out += "  removed " + name + "\n";
+    } else if (it->second != bytes) {
+      std::size_t at = 0;
+      while (at < bytes.size() && at < it->second.size() && bytes[at] == it->second[at]) ++at;
+      out += "  changed " + name + " (" + std::to_string(bytes.size()) + " -> " +
+             std::to_string(it->second.size()) + " bytes, first difference at byte " +
+             std::to_string(at) + ")\n";
+    }
+  }
+  for (const auto& [name, bytes] : after) {
+    if (before.count(name) == 0) {
+      out += "  created " + name + " (" + std::to_string(bytes.size()) + " bytes)\n";
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   std::stringstream ss(text);
@@ -221,7 +246,8 @@ void CheckRun(const std::string& what, const Outcome& r, bool expect_clean_error
         << "the error line should name '" << names << "':\n"
         << errors[0];
     EXPECT_EQ(Lines(r.err).back(), errors[0]) << "the error line should come last:\n" << r.err;
-    EXPECT_EQ(before, after) << "a failed command changed or created a file";
+    const std::string changes = Changes(before, after);
+    EXPECT_TRUE(changes.empty()) << "a failed command changed or created a file:\n" << changes;
   }
 }
 
