@@ -284,6 +284,15 @@ struct ExperienceDb::Impl {
 
   ~Impl() {
     for (auto& [sql, stmt] : cache) sqlite3_finalize(stmt);
+    if (db && !read_only) {
+      // Leave the database in rollback-journal mode at rest, so that a reader
+      // (opened read-only) creates no -wal and -shm files beside it. This
+      // checkpoints and needs the only connection: while another one is open
+      // it fails at once (no busy wait) and the database stays in WAL mode
+      // for the last writer to convert.
+      sqlite3_busy_timeout(db, 0);
+      sqlite3_exec(db, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
+    }
     if (db) sqlite3_close_v2(db);
   }
 
@@ -565,6 +574,23 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
   if (version != std::to_string(kSchemaVersion)) {
     throw std::invalid_argument("experience database " + Quoted(impl.path) +
                                 ": table meta is missing or disagrees with the schema version");
+  }
+  // Every table of the schema must be there (a file whose header is right
+  // but whose tables were dropped is not a database of this schema).
+  for (const char* table : {"objects", "hands", "builds", "grasps", "contacts"}) {
+    stmt = nullptr;
+    bool found = false;
+    if (sqlite3_prepare_v2(impl.db,
+                           "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?1", -1,
+                           &stmt, nullptr) == SQLITE_OK) {
+      sqlite3_bind_text(stmt, 1, table, -1, SQLITE_STATIC);
+      found = sqlite3_step(stmt) == SQLITE_ROW;
+    }
+    sqlite3_finalize(stmt);
+    if (!found) {
+      throw std::invalid_argument("experience database " + Quoted(impl.path) + ": table " + table +
+                                  " is missing");
+    }
   }
 }
 

@@ -77,10 +77,37 @@ void ExpectSameRecord(const GraspRecord& a, const GraspRecord& b, bool with_cont
   }
 }
 
+TEST(ExperienceDb, ReadingLeavesTheDirectoryByteIdentical) {
+  ScratchDir dir;
+  const auto path = dir / "x.db";
+  {
+    ExperienceDb db = ExperienceDb::Open(path, OpenMode::kReadWrite);
+    db.InsertBatch(MakeRecords(0, 20));
+  }
+  auto listing = [&] {
+    std::map<std::string, std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+      files[e.path().filename().string()] = ReadFile(e.path());
+    }
+    return files;
+  };
+  const auto before = listing();
+  ASSERT_EQ(before.size(), 1u) << "a closed database is one file";
+  {
+    const ExperienceDb db = ExperienceDb::Open(path, OpenMode::kReadOnly);
+    EXPECT_EQ(db.CountGrasps(), 20);
+    EXPECT_EQ(listing(), before) << "a read-only connection created or changed a file";
+  }
+  EXPECT_EQ(listing(), before);
+}
+
 TEST(ExperienceDb, CreatesSchemaWithDocumentedColumns) {
   ScratchDir dir;
   const auto path = dir / "x.db";
-  { ExperienceDb::Open(path, OpenMode::kReadWrite); }
+  {
+    const ExperienceDb open = ExperienceDb::Open(path, OpenMode::kReadWrite);
+    EXPECT_EQ(RawDb(path).Rows("PRAGMA journal_mode")[0][0], "wal") << "WAL while written";
+  }
   RawDb raw(path);
   std::set<std::string> columns;
   for (const auto& row : raw.Rows("SELECT name FROM pragma_table_info('grasps')")) {
@@ -100,7 +127,11 @@ TEST(ExperienceDb, CreatesSchemaWithDocumentedColumns) {
               1)
         << t;
   }
-  EXPECT_EQ(raw.Rows("PRAGMA journal_mode")[0][0], "wal");
+  // At rest (the last writer closed it) in rollback-journal mode: readers
+  // create no -wal and -shm files.
+  EXPECT_EQ(raw.Rows("PRAGMA journal_mode")[0][0], "delete");
+  EXPECT_FALSE(std::filesystem::exists(path.string() + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(path.string() + "-shm"));
   EXPECT_EQ(raw.Scalar("PRAGMA application_id"), kApplicationId);
   EXPECT_EQ(raw.Scalar("PRAGMA user_version"), kSchemaVersion);
   EXPECT_EQ(raw.Rows("SELECT value FROM meta WHERE key='schema_version'")[0][0],
