@@ -16,6 +16,8 @@ std::string Field(size_t i, const char* name) {
   return "contacts[" + std::to_string(i) + "]." + name;
 }
 
+constexpr double kMaxLeverArm = 1e4;  // m, contact to torque center
+
 }  // namespace
 
 std::vector<Vector6d> ContactWrenches(const std::vector<Contact>& contacts,
@@ -51,6 +53,12 @@ std::vector<Vector6d> ContactWrenches(const std::vector<Contact>& contacts,
     const Eigen::Vector3d t1 = (e - e.dot(n) * n).normalized();
     const Eigen::Vector3d t2 = n.cross(t1);
     const Eigen::Vector3d r = c.p_OC - params.p_OCenter;
+    // Objects are at most 1 km across (objects::Object); a lever arm beyond
+    // 10 km is a unit or input error, and near 1e154 m its torques overflow.
+    if (!(r.norm() <= kMaxLeverArm)) {
+      throw std::invalid_argument(Field(i, "position") + ": " + std::to_string(r.norm()) +
+                                  " m from the center; at most 10 km");
+    }
     for (int k = 0; k < m; ++k) {
       const double angle = 2.0 * M_PI * k / m;
       const Eigen::Vector3d f = n + c.mu * (std::cos(angle) * t1 + std::sin(angle) * t2);

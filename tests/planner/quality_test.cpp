@@ -83,6 +83,11 @@ TEST(ContactWrenches, InvalidInputNamesTheField) {
   bad.p_OC.x() = NAN;
   EXPECT_NE(message({bad}, params).find("contacts[0].position"), std::string::npos);
   bad = ok;
+  bad.p_OC.x() = 1e300;  // its torques would overflow
+  EXPECT_NE(message({ok, bad}, params).find("contacts[1].position"), std::string::npos);
+  bad.p_OC.x() = 9.9e3;  // within 10 km of the center
+  EXPECT_EQ(message({ok, bad}, params), "no throw");
+  bad = ok;
   bad.mu = -0.1;
   EXPECT_NE(message({ok, ok, bad}, params).find("contacts[2].mu"), std::string::npos);
   WrenchSpaceParams p2;

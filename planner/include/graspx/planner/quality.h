@@ -49,7 +49,8 @@ struct WrenchSpaceParams {
 /// Normals are normalised first. Tangent basis pinned: e = the coordinate axis
 /// with the smallest |n.e| (first on ties), t1 = normalize(e - (e.n) n),
 /// t2 = n x t1, f_ik = n + mu (cos(2 pi k/m) t1 + sin(2 pi k/m) t2).
-/// @throws std::invalid_argument on a non-finite position, a zero or
+/// @throws std::invalid_argument on a non-finite position or one more than
+///   10 km from the centre (its torques lose all precision), a zero or
 ///   non-finite normal, a negative or non-finite mu, cone_edges < 3, a
 ///   non-finite centre or a torque_scale that is not finite and > 0. The
 ///   message names the field, e.g. "contacts[1].normal".
