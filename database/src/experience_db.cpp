@@ -508,6 +508,12 @@ HeaderInfo ReadHeader(ExperienceDb::Impl& impl) {
                                     "database (" +
                                     msg + ")");
       }
+      if (sqlite3_extended_errcode(impl.db) == SQLITE_READONLY_ROLLBACK) {
+        throw std::invalid_argument("experience database " + Quoted(impl.path) +
+                                    " has the journal of an interrupted write (" +
+                                    impl.path.string() +
+                                    "-journal) and cannot be recovered without write access");
+      }
       throw std::invalid_argument("cannot read experience database " + Quoted(impl.path) + ": " +
                                   msg);
     }
@@ -527,6 +533,22 @@ HeaderInfo ReadHeader(ExperienceDb::Impl& impl) {
   }
   if (own_tx) sqlite3_exec(impl.db, "COMMIT", nullptr, nullptr, nullptr);
   return h;
+}
+
+/// A writer killed while it switched journal modes (WAL at work, rollback at
+/// rest) leaves a hot rollback journal that a read-only connection cannot
+/// roll back (SQLITE_READONLY_ROLLBACK). Roll it back first, as any writer
+/// would, with a read-write connection that only reads; without write access
+/// the read-only open then reports it.
+void RecoverHotJournal(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path.string() + "-journal", ec)) return;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 30000);
+    sqlite3_exec(db, "SELECT count(*) FROM sqlite_schema", nullptr, nullptr, nullptr);
+  }
+  sqlite3_close(db);
 }
 
 /// `PRAGMA journal_mode = WAL` needs an exclusive lock and does not wait on
@@ -618,6 +640,7 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->read_only = mode == OpenMode::kReadOnly;
+  if (impl->read_only) RecoverHotJournal(path);
   const int flags =
       impl->read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (sqlite3_open_v2(path.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {

@@ -55,7 +55,10 @@ std::vector<std::pair<std::string, double>> ParseJointsJson(const std::string& t
 
 class ExperienceDb {
  public:
-  /// Opens (or in kReadWrite mode creates) the database at `path`.
+  /// Opens (or in kReadWrite mode creates) the database at `path`. A
+  /// kReadOnly open creates and changes no file (a database at rest is in
+  /// rollback-journal mode), except that it first rolls back the hot journal
+  /// of a writer killed while it switched journal modes, as a writer would.
   /// @throws std::invalid_argument naming the file when it is missing
   ///   (kReadOnly), cannot be opened, is not an SQLite database, or is an
   ///   SQLite database of another application or another schema version.
