@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -273,7 +274,25 @@ struct Totals {
   long long added = 0;
   long long skipped = 0;
   std::map<std::string, long long> status;
+  bool stopped = false;  ///< ended early by SIGINT/SIGTERM (on any rank)
 };
+
+/// SIGINT/SIGTERM stop a build after the batch being computed (its rows are
+/// committed; a rerun resumes). SA_RESETHAND: a second signal ends the
+/// process at once (the database stays consistent either way).
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "set from a signal handler");
+
+void OnStopSignal(int signal) { g_stop_signal.store(signal); }
+
+void CatchStopSignals() {
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 /// Sweeps one object x hand x grasp type.
 void RunJob(database::ExperienceDb& db, const objects::Object& object, const hands::HandModel& hand,
@@ -364,7 +383,12 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
   const std::string label = object.name() + "/" + hand.name() + "/" + grasp.name;
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t chunk = static_cast<std::size_t>(std::max(1, opt.batch));
+  bool stopped = false;
   for (std::size_t begin = 0; begin < todo.size(); begin += chunk) {
+    if (g_stop_signal.load() != 0) {
+      stopped = true;
+      break;
+    }
     const std::size_t end = std::min(todo.size(), begin + chunk);
     std::vector<database::GraspRecord> records(end - begin);
     std::atomic<std::size_t> next{begin};
@@ -418,8 +442,8 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
     }
   }
   if (progress) std::fprintf(stderr, "\n");
-  mpi.Barrier();
-  if (mpi.ranks().rank == 0) {
+  totals->stopped = mpi.Max(stopped ? 1.0 : 0.0) > 0.0;  // also the barrier
+  if (mpi.ranks().rank == 0 && !totals->stopped) {
     db.SetBuildState(object.name(), object.model(), hand.name(), grasp.name, mode, "complete");
   }
 }
@@ -509,6 +533,7 @@ Runner SetupBuild(CLI::App& app) {
     }
 
     MpiSession mpi;
+    CatchStopSignals();
     const auto t0 = std::chrono::steady_clock::now();
     if (mpi.ranks().rank == 0) {
       database::ExperienceDb::Open(opt->db, database::OpenMode::kReadWrite);  // create the schema
@@ -553,6 +578,10 @@ Runner SetupBuild(CLI::App& app) {
         totals.added += job.added;
         totals.skipped += job.skipped;
         for (const auto& [s, n] : job.status) totals.status[s] += n;
+        if (job.stopped) {
+          totals.stopped = true;
+          break;
+        }
         builds.push_back({{"object", r.object.name()},
                           {"model", r.object.model()},
                           {"hand", r.hand.name()},
@@ -560,6 +589,18 @@ Runner SetupBuild(CLI::App& app) {
                           {"grid", grid.ToString()},
                           {"approaches", grid.size()}});
       }
+      if (totals.stopped) break;
+    }
+    if (totals.stopped) {
+      const int signal = g_stop_signal.load() != 0 ? g_stop_signal.load() : SIGTERM;
+      const long long added = mpi.Sum(totals.added);
+      if (mpi.ranks().rank == 0) {
+        std::fprintf(stderr,
+                     "graspx: error: build of %s stopped by %s after its current batch: %lld "
+                     "new grasps are stored; run the same command again to resume\n",
+                     opt->db.c_str(), signal == SIGINT ? "SIGINT" : "SIGTERM", added);
+      }
+      return 128 + signal;
     }
     const double seconds =
         mpi.Max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
