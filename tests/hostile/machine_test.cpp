@@ -4,7 +4,8 @@
 // one database at once, a full disk, a read-only database or directory.
 //
 // Long-running: skipped unless GRASPX_MACHINE_TESTS=1 (scripts/ci/40-machine.sh
-// sets it; the default suite keeps BuildCli.KillNineAndResume...).
+// sets it; the default suite keeps BuildCli.KillNineAndResume... and
+// BuildSignals, which takes seconds).
 // GRASPX_KILL_ROUNDS (default 6) sets how many kills each kill test makes;
 // the CI stage makes 30. The full-disk and read-only tests
 // mount a small tmpfs and are skipped (with the reason) where mounting is not
@@ -21,7 +22,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -57,11 +61,13 @@ int Rounds() {
 }
 
 /// Result rows of a database as text (one line per grasp, in key order), or
-/// the SQLite error.
+/// the SQLite error. A read-write connection, as the next build's would be:
+/// it rolls back a hot journal of a killed writer (graspx's readers do that
+/// too, ExperienceDb::Open; a read-only connection cannot).
 std::string Query(const fs::path& db, const std::string& sql) {
   sqlite3* h = nullptr;
   std::string out;
-  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
     out = std::string("open failed: ") + sqlite3_errmsg(h);
     sqlite3_close(h);
     return out;
@@ -74,7 +80,8 @@ std::string Query(const fs::path& db, const std::string& sql) {
     while (sqlite3_step(s) == SQLITE_ROW) {
       for (int c = 0; c < sqlite3_column_count(s); ++c) {
         const unsigned char* t = sqlite3_column_text(s, c);
-        out += (c ? "|" : "") + std::string(t ? reinterpret_cast<const char*>(t) : "NULL");
+        if (c > 0) out += '|';
+        out.append(t ? reinterpret_cast<const char*>(t) : "NULL");
       }
       out += '\n';
     }
@@ -105,14 +112,15 @@ void ExpectComplete(const fs::path& db, const fs::path& reference, long expected
 /// group of its own, so that a kill reaches mpirun's ranks too.
 class Process {
  public:
-  explicit Process(const std::vector<std::string>& args) {
+  /// Runs `args` with stdout discarded and stderr into `err`.
+  explicit Process(const std::vector<std::string>& args, const fs::path& err = "/dev/null") {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawnattr_t attr;
     posix_spawnattr_init(&attr);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
@@ -132,14 +140,17 @@ class Process {
   void Kill() { ::kill(-pid_, SIGKILL); }
   /// Exit code, or 128 + signal.
   int Wait() {
+    if (waited_) return code_;
     int status = 0;
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
     waited_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return code_;
   }
   /// True once the process has ended (then Wait() returns at once).
   bool Done() {
+    if (waited_) return true;
     int status = 0;
     const pid_t r = ::waitpid(pid_, &status, WNOHANG);
     if (r == pid_) {
@@ -165,61 +176,169 @@ std::vector<std::string> BuildArgs(const fs::path& db, const std::string& grid, 
           "--quiet"};
 }
 
-/// Seconds a clean build of `args` takes, and its database as `reference`.
-double TimedReference(const std::vector<std::string>& args) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Process p(args);
-  EXPECT_EQ(p.Wait(), 0);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// The processes whose parent is `parent` (from /proc/<pid>/stat).
+std::vector<pid_t> Children(pid_t parent) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string line;
+    std::getline(in, line);
+    const auto close = line.rfind(')');  // "pid (comm) state ppid ..."
+    if (close == std::string::npos || close + 2 >= line.size()) continue;
+    std::istringstream fields(line.substr(close + 2));
+    char state = 0;
+    long ppid = 0;
+    if (fields >> state >> ppid && ppid == parent) out.push_back(std::stoi(name));
+  }
+  return out;
 }
 
-/// Kills builds of `args` (which write `db`) at random moments in [0,
-/// `seconds`], Rounds() times, checking integrity after each, then resumes
-/// to completion. Returns how many runs were killed before they finished.
-int KillAndResume(std::vector<std::string> args, const fs::path& db, double seconds,
-                  unsigned seed) {
+/// The processes whose command line names `file` (a rank that lost its
+/// mpirun would still be writing it).
+std::vector<pid_t> ProcessesNaming(const fs::path& file) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmdline = ReadFile(e.path() / "cmdline");
+    if (cmdline.find(file.string()) != std::string::npos) out.push_back(std::stoi(name));
+  }
+  return out;
+}
+
+long Rows(const fs::path& db) {
+  return std::atol(Query(db, "SELECT count(*) FROM grasps").c_str());  // 0 on an error
+}
+
+/// How Rounds() kills of builds of `args` (which write `db`) went.
+struct KillStats {
+  int killed = 0;        ///< runs killed before they finished
+  int mid_sweep = 0;     ///< of those, killed after they had stored rows
+  int hot_journals = 0;  ///< kills that left a hot rollback journal
+};
+
+/// Kills builds of `args` Rounds() times, then resumes to completion. Even
+/// rounds kill at a random moment in [0, `startup`] seconds after the start
+/// (loading, schema, journal-mode switch), odd rounds at a random moment in
+/// [0, 50 ms] after the run stored its first rows, so that a kill lands in
+/// the sweep even when starting takes long (mpirun) and every round leaves
+/// work for the next. With `mpi` (args run mpirun), odd rounds SIGKILL one
+/// rank (mpirun must then end the job) and even rounds mpirun and every rank
+/// (a dead node); no rank may outlive its round. After each kill, a reader
+/// (graspx export) must read the database and the database must pass
+/// `PRAGMA integrity_check`.
+KillStats KillAndResume(std::vector<std::string> args, const fs::path& db, double startup, bool mpi,
+                        unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> moment(0.0, seconds);
-  int killed = 0;
+  std::uniform_real_distribution<double> moment(0.0, 1.0);
+  KillStats stats;
   for (int round = 0; round < Rounds(); ++round) {
+    const long before = Rows(db);
     Process p(args);
-    std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng)));
+    bool wrote = false;
+    if (round % 2 == 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(startup * moment(rng)));
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      while (!p.Done() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+        if (Rows(db) > before) {
+          wrote = true;
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      std::this_thread::sleep_for(std::chrono::duration<double>(0.05 * moment(rng)));
+    }
     if (!p.Done()) {
-      p.Kill();
-      if (p.Wait() == 128 + SIGKILL) ++killed;
-      // mpirun's ranks are in its group: wait (up to 10 s) until none is left.
-      for (int i = 0; i < 1000 && ::kill(-p.pid(), 0) == 0; ++i) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (mpi) ::kill(p.pid(), SIGSTOP);  // mpirun forks no rank while they are listed
+      const std::vector<pid_t> ranks = mpi ? Children(p.pid()) : std::vector<pid_t>{};
+      if (mpi) ::kill(p.pid(), SIGCONT);
+      if (mpi && round % 2 == 1 && !ranks.empty()) {
+        // One rank dies (SIGKILL); mpirun must end the job.
+        ::kill(ranks[rng() % ranks.size()], SIGKILL);
+        const auto t0 = std::chrono::steady_clock::now();
+        while (!p.Done() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        EXPECT_TRUE(p.Done()) << "round " << round << ": mpirun did not end after a rank died";
+        if (!p.Done()) p.Kill();
+        const int code = p.Wait();
+        EXPECT_NE(code, 0) << "round " << round << ": a killed rank, yet mpirun exited 0";
+        ++stats.killed;
+        if (wrote) ++stats.mid_sweep;
+      } else {
+        // The node dies: mpirun (or graspx) and every rank at once.
+        for (pid_t r : ranks) ::kill(r, SIGKILL);
+        p.Kill();
+        if (p.Wait() == 128 + SIGKILL) {
+          ++stats.killed;
+          if (wrote) ++stats.mid_sweep;
+        }
+      }
+      // No rank may outlive the round (up to 10 s for mpirun to end them).
+      for (pid_t r : ranks) {
+        for (int i = 0; i < 1000 && ::kill(r, 0) == 0; ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        if (::kill(r, 0) == 0) {
+          ADD_FAILURE() << "round " << round << ": rank " << r << " outlived mpirun";
+          ::kill(r, SIGKILL);
+        }
+      }
+      for (pid_t stray : ProcessesNaming(db)) {
+        ADD_FAILURE() << "round " << round << ": process " << stray << " still runs on " << db;
+        ::kill(stray, SIGKILL);
       }
     }
+    if (fs::exists(db.string() + "-journal")) ++stats.hot_journals;
     if (fs::exists(db)) {
+      // A reader (graspx export) copes with whatever the kill left (a hot
+      // WAL or rollback journal) before any writer recovers it.
+      const auto read = RunGraspx("export --db '" + db.string() + "' --output '" +
+                                  (db.parent_path() / "read.csv").string() + "'");
+      const bool has_schema =
+          Query(db, "SELECT count(*) FROM sqlite_schema WHERE name = 'grasps'") == "1\n";
+      if (has_schema) {
+        EXPECT_EQ(read.exit_code, 0) << "after round " << round << ": " << read.err;
+      }
       EXPECT_EQ(Query(db, "PRAGMA integrity_check"), "ok\n") << "after round " << round;
     }
   }
+  std::cout << "killed " << stats.killed << " of " << Rounds() << " runs (" << stats.mid_sweep
+            << " after they stored rows); " << stats.hot_journals
+            << " left a hot rollback journal\n";
   Process last(args);
   EXPECT_EQ(last.Wait(), 0) << "the resumed build failed";
-  return killed;
+  return stats;
 }
 
 TEST_F(MachineFailures, KilledThreadedBuildsResumeToTheSameRows) {
   ScratchDir dir;
-  const std::string grid = "5x8x6";
-  const double seconds = TimedReference(BuildArgs(dir / "reference.db", grid, 1));
-  const int killed = KillAndResume(BuildArgs(dir / "k.db", grid, 2), dir / "k.db", seconds, 13);
-  EXPECT_GT(killed, 0) << "no build was killed before it finished";
-  ExpectComplete(dir / "k.db", dir / "reference.db", 5 * 8 * 6);
+  const std::string grid = "9x17x9";
+  ASSERT_EQ(Process(BuildArgs(dir / "reference.db", grid, 2)).Wait(), 0);
+  const KillStats s = KillAndResume(BuildArgs(dir / "k.db", grid, 2), dir / "k.db", 0.3, false, 13);
+  EXPECT_GT(s.mid_sweep, 0) << "no build was killed in its sweep";
+  ExpectComplete(dir / "k.db", dir / "reference.db", 9 * 17 * 9);
 }
 
+// Today's MPI build (every rank writes its own batches; issue 11 may move to
+// one writer). mpirun puts each rank in a process group of its own, so the
+// ranks are found as mpirun's children and killed one by one.
 TEST_F(MachineFailures, KilledMpiBuildsResumeToTheSameRows) {
   if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
   ScratchDir dir;
-  const std::string grid = "5x8x6";
-  const double seconds = TimedReference(BuildArgs(dir / "reference.db", grid, 1));
+  const std::string grid = "12x24x12";  // ~1 s of sweep for 2 ranks
+  ASSERT_EQ(Process(BuildArgs(dir / "reference.db", grid, 2)).Wait(), 0);
   std::vector<std::string> args = {"/usr/bin/env",    "mpirun", "--allow-run-as-root",
                                    "--oversubscribe", "-np",    "2"};
   for (const auto& a : BuildArgs(dir / "k.db", grid, 1)) args.push_back(a);
-  KillAndResume(args, dir / "k.db", 2 * seconds, 17);
-  ExpectComplete(dir / "k.db", dir / "reference.db", 5 * 8 * 6);
+  const KillStats s = KillAndResume(args, dir / "k.db", 2.0, true, 17);  // mpirun starts in ~1 s
+  EXPECT_GT(s.mid_sweep, 0) << "no MPI build was killed in its sweep";
+  ExpectComplete(dir / "k.db", dir / "reference.db", 12 * 24 * 12);
 }
 
 TEST_F(MachineFailures, TwoBuildsOfOneGridAtOnceGiveTheRowsOfOne) {
@@ -233,6 +352,44 @@ TEST_F(MachineFailures, TwoBuildsOfOneGridAtOnceGiveTheRowsOfOne) {
     EXPECT_EQ(a.Wait(), 0);
     EXPECT_EQ(b.Wait(), 0);
     ExpectComplete(db, dir / "reference.db", 4 * 6 * 5);
+  }
+}
+
+// SIGINT and SIGTERM (in the default suite: a few seconds): the build stops
+// after the batch it is computing, says so, exits 128 + the signal, keeps
+// every committed batch, and a rerun completes the sweep.
+TEST(BuildSignals, StopAfterTheCurrentBatchAndResume) {
+  ScratchDir dir;
+  const std::string grid = "9x17x9";
+  const long total = 9 * 17 * 9;
+  ASSERT_EQ(Process(BuildArgs(dir / "reference.db", grid, 2)).Wait(), 0);
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const std::string name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+    SCOPED_TRACE(name);
+    const fs::path db = dir / (name + ".db");
+    Process p(BuildArgs(db, grid, 2), dir / "err.txt");
+    const auto t0 = std::chrono::steady_clock::now();
+    while (Rows(db) == 0 && !p.Done() &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_FALSE(p.Done()) << "the build ended before it could be signalled";
+    ::kill(p.pid(), sig);
+    EXPECT_EQ(p.Wait(), 128 + sig);
+    const std::string err = ReadFile(dir / "err.txt");
+    EXPECT_NE(err.find("graspx: error: build of " + db.string() + " stopped by " + name),
+              std::string::npos)
+        << err;
+    EXPECT_NE(err.find("run the same command again to resume"), std::string::npos) << err;
+    EXPECT_EQ(Query(db, "PRAGMA integrity_check"), "ok\n");
+    const long rows = Rows(db);
+    EXPECT_GT(rows, 0);
+    EXPECT_LT(rows, total) << "the build should have stopped early";
+    EXPECT_EQ(rows % 7, 0) << "whole batches of --batch 7 only";
+    EXPECT_EQ(Query(db, "SELECT state FROM builds"), "running\n") << "not complete";
+    EXPECT_EQ(Process(BuildArgs(db, grid, 2)).Wait(), 0) << "the rerun failed";
+    ExpectComplete(db, dir / "reference.db", total);
+    EXPECT_EQ(Query(db, "SELECT state FROM builds"), "complete\n");
   }
 }
 
