@@ -134,4 +134,30 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
   return best;
 }
 
+std::vector<int> MeshTree::TrianglesWithin(const PlacedConvex& a, double distance) const {
+  std::vector<int> out;
+  if (nodes_.empty()) return out;
+  Vector3d lo, hi;
+  Bounds(a, &lo, &hi);
+  std::vector<int> stack = {0};
+  while (!stack.empty()) {
+    const Node& node = nodes_[stack.back()];
+    stack.pop_back();
+    if (AabbDistance(lo, hi, node.lo, node.hi) > distance) continue;
+    if (node.left >= 0) {
+      stack.push_back(node.left);
+      stack.push_back(node.right);
+      continue;
+    }
+    for (int i = node.begin; i < node.end; ++i) {
+      const int t = order_[i];
+      if (AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]) > distance) continue;
+      const Distance d = ConvexDistance(a, PlacedConvex{&tris_[t], Isometry3d::Identity()});
+      if (d.intersecting || d.lower_bound <= distance) out.push_back(t);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace graspx::geometry

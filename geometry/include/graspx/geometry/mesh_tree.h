@@ -26,6 +26,10 @@ class MeshTree {
   /// is all conservative advancement needs far from contact, at a fraction
   /// of the cost of the exact answer (slack = 0).
   Distance Query(const PlacedConvex& a, double cutoff = 1e300, double slack = 0.0) const;
+  /// Indices of the triangles within `distance` (m) of the convex shape
+  /// placed in M (certified: every triangle closer than `distance` is listed;
+  /// triangles slightly farther may be, by GJK's tolerance of 1e-9 m).
+  std::vector<int> TrianglesWithin(const PlacedConvex& a, double distance) const;
   int num_triangles() const { return static_cast<int>(tris_.size()); }
 
  private:
