@@ -35,6 +35,19 @@ bool IsFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 
 }  // namespace
 
+bool OnSensorPatch(const TactileSensor& sensor, const Eigen::Vector3d& p_L) {
+  const Eigen::Vector3d p_S = sensor.X_LS.inverse() * p_L;
+  return std::abs(p_S.x()) <= 0.5 * sensor.size.x() && std::abs(p_S.y()) <= 0.5 * sensor.size.y() &&
+         p_S.z() >= -0.5 * sensor.size.x();
+}
+
+const std::string& MaterialAt(const Link& link, const Eigen::Vector3d& p_L) {
+  for (const auto& s : link.sensors) {
+    if (OnSensorPatch(s, p_L)) return s.material;
+  }
+  return link.material;
+}
+
 std::string KindName(GraspType::Kind kind) {
   return kind == GraspType::Kind::kPower ? "power" : "precision";
 }

@@ -419,6 +419,21 @@ void ParseLinkExtras(const JsonField& doc, const UrdfIndex& urdf, HandModel::Dat
       data->links[ref.index].collision.push_back(s);
     }
   }
+  // Link materials: "default" for every link, then per-link names.
+  if (const auto mats = doc.Find("link_materials")) {
+    mats->Object();
+    if (const auto def = mats->Find("default")) {
+      const std::string m = def->NonEmptyString();
+      for (auto& link : data->links) link.material = m;
+    }
+    for (const std::string& key : mats->Keys()) {
+      if (key == "default") continue;
+      const JsonField entry = mats->Get(key);
+      const auto it = urdf.links.find(key);
+      if (it == urdf.links.end()) entry.Fail("unknown link '" + key + "'");
+      data->links[it->second.index].material = entry.NonEmptyString();
+    }
+  }
   if (const auto sensors = doc.Find("tactile_sensors")) {
     for (size_t i = 0; i < sensors->Size(); ++i) {
       const JsonField js = sensors->At(i);
@@ -428,6 +443,7 @@ void ParseLinkExtras(const JsonField& doc, const UrdfIndex& urdf, HandModel::Dat
       s.X_LS = ref.X_ML * Pose(js);
       s.size = Vec(js.Get("size"), 2);
       if (!(s.size.minCoeff() > 0.0)) js.Get("size").Fail("must be > 0");
+      s.material = js.StringOr("material", s.material);
       data->links[ref.index].sensors.push_back(s);
       data->links[ref.index].tactile = true;
     }

@@ -35,7 +35,17 @@ struct TactileSensor {
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
   /// Patch extents along x_S and y_S, metres.
   Eigen::Vector2d size = Eigen::Vector2d::Zero();
+  /// Surface material of the patch (a name of planner/materials.h): a contact
+  /// on the patch has this material's friction, elsewhere the link's.
+  std::string material = "rubber";
 };
+
+/// True when the point p_L (in the link frame L, on or near the link's
+/// surface) lies on the sensor's patch: its projection onto the patch plane
+/// falls inside the size_x by size_y rectangle, on the patch's side of the
+/// link (z_S >= -size_x / 2, so that a patch wrapped round a rounded link
+/// still holds the contacts on its flanks).
+bool OnSensorPatch(const TactileSensor& sensor, const Eigen::Vector3d& p_L);
 
 /// A rigid link.
 struct Link {
@@ -52,10 +62,17 @@ struct Link {
   Eigen::Vector3d p_LLcm = Eigen::Vector3d::Zero();
   /// Rotational inertia about the centre of mass, expressed in L (kg m^2).
   Eigen::Matrix3d I_LLcm = Eigen::Matrix3d::Zero();
+  /// Surface material of the link outside its sensor patches (a name of
+  /// planner/materials.h).
+  std::string material = "metal";
   /// True when the link carries at least one tactile sensor.
   bool tactile = false;
   std::vector<TactileSensor> sensors;
 };
+
+/// Surface material of `link` at the point p_L (link frame): the material of
+/// the first sensor patch holding the point, else the link's own.
+const std::string& MaterialAt(const Link& link, const Eigen::Vector3d& p_L);
 
 /// A revolute joint (the only kind a hand model has; fixed URDF joints are
 /// merged into their parent link when loading).
