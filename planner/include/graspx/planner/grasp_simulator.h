@@ -9,13 +9,22 @@
 /// on it), H hand base frame, P palm frame (+z_P = approach direction), L link
 /// frames. Lengths in metres, angles in radians.
 ///
-/// Motion is advanced conservatively on certified distances (graspx's GJK), so
-/// nothing tunnels and nothing penetrates: a translation by delta moves every
-/// hand point by delta; a joint rotation by dq moves a point of a downstream
-/// link by at most dq times a precomputed bound on its distance from the
-/// joint. Each step covers the smallest distance to the object or table
-/// minus half the contact tolerance; a link within `contact_tolerance` of the
-/// object is in contact. See docs/planner.md.
+/// The rules are GraspIt!'s, as the seed ran it (approachToContact, then
+/// autoGrasp): the approach stops at the first contact, and meeting the
+/// table first discards the grasp (table_collision); while closing, a link
+/// stops at any body it touches (the object, the table, another link of the
+/// hand by GraspIt!'s self-collision rule), and so does every DOF moving it
+/// except the Barrett breakaway; only the object's contacts enter the
+/// quality, one per vertex of each contact region (geometry/contact_region.h),
+/// with the friction of the link's material or of its tactile pad there.
+///
+/// Motion is advanced conservatively on certified distances (geometry/
+/// convex.h), so nothing tunnels and nothing penetrates: a translation by
+/// delta moves every hand point by delta; a joint rotation by dq moves a point
+/// of a downstream link by at most dq times a precomputed bound on its
+/// distance from the joint. Each step covers the smallest gap to anything
+/// minus half the contact tolerance; a link within `contact_tolerance` of a
+/// body touches it. See docs/planner.md.
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,7 +44,7 @@ enum class GraspStatus {
   kForceClosure,    ///< contacts with force closure
   kNoForceClosure,  ///< contacts, but no force closure
   kNoContact,  ///< the hand passed the object without touching it, or no contacts after closing
-  kTableCollision,    ///< the hand meets the table along the approach or in the final grasp
+  kTableCollision,    ///< the hand meets the table before the object (at the pre-grasp pose or along the approach)
   kUnreachable,       ///< approach from below the table plane (wrist constraint, see docs)
   kInitialCollision,  ///< the preshaped hand already intersects the object at the pre-grasp pose
 };
@@ -83,11 +92,13 @@ struct GraspOutcome {
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();           ///< final hand base pose
   Eigen::Isometry3d X_OH_pregrasp = Eigen::Isometry3d::Identity();  ///< where the approach starts
   double approach_travel = 0.0;  ///< distance moved along the approach (m)
-  int distance_queries = 0;      ///< distance queries (diagnostic)
+  /// The final hand touches the table (a finger stopped on it while closing).
+  bool table_contact = false;
+  int distance_queries = 0;  ///< distance queries (diagnostic)
 };
 
 namespace internal {
-struct SimulatorData;  // collision geometry, defined in grasp_simulator.cpp
+struct SimModel;  // planner/src/sim_model.h
 }
 
 /// A kinematic grasp simulator for one object and one hand (a constant model:
@@ -133,8 +144,16 @@ class GraspSimulator {
                                  const Approach& approach) const;
   /// How far (m) the preshaped hand reaches ahead of the palm along +z_P.
   double PreshapeReach(const hands::GraspType& grasp_type) const;
+  /// How far (m) the approach from X_OH_start may travel before the hand has
+  /// passed the object, after which it ends as kNoContact: the distance from
+  /// the palm to the approach centre's plane (0 if past it), plus the
+  /// object's bounding-sphere radius, plus the preshape's reach. The dynamic
+  /// execution uses the same limit.
+  double ApproachTravelLimit(const hands::GraspType& grasp_type,
+                             const Eigen::Isometry3d& X_OH_start) const;
 
-  /// Friction coefficient between the object and hand link `link`.
+  /// Friction coefficient between the object and hand link `link`'s own
+  /// material (contacts on a tactile pad have the pad's).
   double LinkFriction(int link) const;
 
   /// Smallest distance (m) between the hand at X_OH with joint positions
@@ -144,7 +163,7 @@ class GraspSimulator {
   double HandLowestPoint(const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joints) const;
 
  private:
-  std::unique_ptr<internal::SimulatorData> data_;
+  std::unique_ptr<internal::SimModel> data_;
 };
 
 }  // namespace graspx::planner

@@ -1,0 +1,84 @@
+// The approach: the preshaped hand translates along +z_P until the first
+// contact (sim_phases.h).
+#include <algorithm>
+#include <limits>
+
+#include "graspx/hands/kinematics.h"
+#include "sim_phases.h"
+
+namespace graspx::planner::internal {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void SimState::Update(const SimModel& model) {
+  q = hands::JointPositionsWithBreakaway(model.hand, dofs, broke);
+  X_OL = model.LinkPoses(X_OH, q);
+}
+
+ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel, SimState* s,
+                     double* travel) {
+  const double tol = m.options.contact_tolerance;
+  const int n_links = m.hand.num_links();
+  std::vector<double> dist(n_links, kInf);  // last certified distance
+  std::vector<double> moved(n_links, 0.0);  // motion since that distance
+  std::vector<bool> fresh(n_links, false);
+  for (int l = 0; l < n_links; ++l) {
+    if (m.links[l].convex.empty()) continue;
+    dist[l] = m.ObjectDistance(l, s->X_OL[l], &s->queries).distance;
+    fresh[l] = true;
+    if (dist[l] <= 0) return ApproachEnd::kInside;
+  }
+  const double table_rate = m.options.table ? std::max(0.0, -dir_O.z()) : 0.0;
+  *travel = 0.0;
+  for (int iter = 0; iter < 10000; ++iter) {
+    // Lazy certified distances: refresh the link with the smallest lower
+    // bound until that link's bound is fresh.
+    double d_min = kInf;
+    for (;;) {
+      int arg = -1;
+      double lb_min = kInf;
+      for (int l = 0; l < n_links; ++l) {
+        if (dist[l] - moved[l] < lb_min) {
+          lb_min = dist[l] - moved[l];
+          arg = l;
+        }
+      }
+      if (arg < 0 || fresh[arg]) {
+        d_min = lb_min;
+        break;
+      }
+      dist[arg] = m.ObjectDistance(arg, s->X_OL[arg], &s->queries).distance;
+      moved[arg] = 0.0;
+      fresh[arg] = true;
+    }
+    if (d_min < tol) return ApproachEnd::kTouched;
+    double step = d_min - 0.5 * tol;
+    if (table_rate > 0) {
+      double z = kInf;
+      for (int l = 0; l < n_links; ++l) z = std::min(z, m.LowestZ(l, s->X_OL[l]));
+      if (z < tol) return ApproachEnd::kTable;
+      step = std::min(step, (z - 0.5 * tol) / table_rate);
+    }
+    if (*travel + step > max_travel) return ApproachEnd::kPassed;
+    *travel += step;
+    s->X_OH.translation() += step * dir_O;
+    for (auto& X : s->X_OL) X.translation() += step * dir_O;
+    for (int l = 0; l < n_links; ++l) {
+      moved[l] += step;
+      fresh[l] = false;
+    }
+  }
+  return ApproachEnd::kPassed;
+}
+
+bool TouchesTable(const SimModel& m, const SimState& s) {
+  if (!m.options.table) return false;
+  for (int l = 0; l < m.hand.num_links(); ++l) {
+    if (!m.links[l].convex.empty() && m.LowestZ(l, s.X_OL[l]) < m.options.contact_tolerance)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace graspx::planner::internal

@@ -1,0 +1,258 @@
+// The closing: every closing DOF moves towards its upper limit in common
+// (fictitious) time until the links it moves are stopped by contact with any
+// body or by joint limits (sim_phases.h, docs/planner.md).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sim_phases.h"
+
+namespace graspx::planner::internal {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A certified distance that is refreshed lazily: `dist` was exact when
+/// `moved` was 0, and the gap is at least dist - moved.
+struct LazyGap {
+  double dist = kInf;
+  double moved = kInf;  // forces a refresh before first use
+  bool fresh = false;
+  double bound() const { return dist - moved; }
+};
+
+/// The scratch state of the closing loop.
+class Closing {
+ public:
+  Closing(const SimModel& m, const hands::GraspType& grasp, SimState* s)
+      : m_(m), hand_(m.hand), grasp_(grasp), s_(*s), tol_(m.options.contact_tolerance) {
+    const int n_dofs = hand_.num_dofs();
+    active_.assign(n_dofs, false);
+    for (int k = 0; k < n_dofs; ++k)
+      active_[k] = grasp.closing_speed(k) > 0 && s_.dofs(k) < hand_.dof(k).upper;
+    blocked_.assign(hand_.num_links(), false);
+    joint_rate_.assign(hand_.num_joints(), 0.0);
+    link_rate_.assign(hand_.num_links(), 0.0);
+    object_gap_.assign(hand_.num_links(), LazyGap{});
+    pair_gap_.assign(m.self_pairs.size(), LazyGap{});
+  }
+
+  void Run() {
+    for (int iter = 0; iter < 20000; ++iter) {
+      s_.Update(m_);
+      StopAtJointLimits();
+      UpdateRates();
+      if (!AnyActive()) break;
+      BlockTouchingLinks();
+      UpdateRates();
+      if (!AnyActive()) break;
+      Advance(TimeStep());
+    }
+    s_.Update(m_);
+  }
+
+ private:
+  bool AnyActive() const {
+    return std::any_of(active_.begin(), active_.end(), [](bool a) { return a; });
+  }
+
+  bool Held(int k, std::size_t c) const {
+    const auto& dof = hand_.dof(k);
+    return dof.breakaway && c == 0 && std::isfinite(s_.broke(k));
+  }
+
+  /// Rigid couplings stop when one of their joints reaches its limit; a
+  /// breakaway proximal joint at its stop is held instead.
+  void StopAtJointLimits() {
+    for (int k = 0; k < hand_.num_dofs(); ++k) {
+      if (!active_[k]) continue;
+      const auto& dof = hand_.dof(k);
+      if (s_.dofs(k) >= dof.upper - 1e-12) {
+        active_[k] = false;
+        continue;
+      }
+      for (std::size_t c = 0; c < dof.joints.size(); ++c) {
+        const int j = dof.joints[c].joint;
+        if (Held(k, c)) continue;
+        if (dof.joints[c].ratio > 0 && s_.q(j) >= hand_.joint(j).upper - 1e-12) {
+          if (dof.breakaway && c == 0) {
+            s_.broke(k) = s_.dofs(k);
+          } else {
+            active_[k] = false;
+          }
+        }
+      }
+    }
+  }
+
+  void UpdateRates() {
+    for (int j = 0; j < hand_.num_joints(); ++j) {
+      const int k = hand_.dof_of_joint(j);
+      const int c = hand_.coupling_of_joint(j);
+      const auto& coupling = hand_.dof(k).joints[c];
+      double rate = 0.0;
+      if (active_[k] && !Held(k, c)) rate = std::abs(coupling.ratio) * grasp_.closing_speed(k);
+      // A joint already at its upper limit no longer moves this way.
+      if (rate > 0 && coupling.ratio > 0 && s_.q(j) >= hand_.joint(j).upper - 1e-12) rate = 0.0;
+      joint_rate_[j] = rate;
+    }
+    for (int l = 0; l < hand_.num_links(); ++l) {
+      double r = 0.0;
+      for (int j : m_.link_ancestors[l]) r += joint_rate_[j] * m_.rho[j][l];
+      link_rate_[l] = r;
+    }
+  }
+
+  bool Moving(int l) const {
+    return link_rate_[l] > 0 && !blocked_[l] && !m_.links[l].convex.empty();
+  }
+
+  /// Stops what a blocked link stops: every DOF moving it, except that a
+  /// breakaway DOF whose proximal link (and not a distal one) is blocked
+  /// only holds its proximal joint.
+  void Block(int l) {
+    if (blocked_[l]) return;
+    blocked_[l] = true;
+    for (int j : m_.link_ancestors[l]) {
+      const int k = hand_.dof_of_joint(j);
+      if (!active_[k]) continue;
+      const auto& dof = hand_.dof(k);
+      if (dof.breakaway && dof.joints.size() > 1) {
+        bool distal_moves_link = false;
+        for (std::size_t c = 1; c < dof.joints.size(); ++c) {
+          if (m_.downstream[dof.joints[c].joint][l]) distal_moves_link = true;
+        }
+        if (!distal_moves_link) {
+          if (!std::isfinite(s_.broke(k))) s_.broke(k) = s_.dofs(k);
+          continue;
+        }
+      }
+      active_[k] = false;
+    }
+  }
+
+  void RefreshObject(int l) {
+    object_gap_[l] = {m_.ObjectDistance(l, s_.X_OL[l], &s_.queries).distance, 0.0, true};
+  }
+  void RefreshPair(std::size_t p) {
+    pair_gap_[p] = {m_.PairDistance(m_.self_pairs[p], s_.X_OL, &s_.queries), 0.0, true};
+  }
+  double PairRate(std::size_t p) const {
+    const LinkPair& pair = m_.self_pairs[p];
+    return link_rate_[pair.a] + link_rate_[pair.b];
+  }
+
+  /// A moving link within the tolerance of the object, the table or a link
+  /// it may collide with is blocked (both links of a touching pair).
+  void BlockTouchingLinks() {
+    for (int l = 0; l < hand_.num_links(); ++l) {
+      if (!Moving(l)) continue;
+      LazyGap& g = object_gap_[l];
+      if (!g.fresh && g.bound() < tol_) RefreshObject(l);
+      if ((g.fresh && g.dist < tol_) ||
+          (m_.options.table && m_.LowestZ(l, s_.X_OL[l]) < tol_)) {
+        Block(l);
+      }
+    }
+    for (std::size_t p = 0; p < pair_gap_.size(); ++p) {
+      const LinkPair& pair = m_.self_pairs[p];
+      if (!Moving(pair.a) && !Moving(pair.b)) continue;
+      LazyGap& g = pair_gap_[p];
+      if (!g.fresh && g.bound() < tol_) RefreshPair(p);
+      if (g.fresh && g.dist < tol_) {
+        Block(pair.a);
+        Block(pair.b);
+      }
+    }
+  }
+
+  /// The largest common time step after which no moving link can have come
+  /// closer than half the tolerance to anything, refreshing the most
+  /// constraining gap until it is certified fresh.
+  double TimeStep() {
+    double dt = kInf;
+    for (int k = 0; k < hand_.num_dofs(); ++k) {
+      if (active_[k])
+        dt = std::min(dt, (hand_.dof(k).upper - s_.dofs(k)) / grasp_.closing_speed(k));
+    }
+    for (int j = 0; j < hand_.num_joints(); ++j) {
+      const int k = hand_.dof_of_joint(j);
+      const double ratio = hand_.dof(k).joints[hand_.coupling_of_joint(j)].ratio;
+      if (joint_rate_[j] > 0 && ratio > 0) {
+        dt = std::min(dt, std::max(0.0, hand_.joint(j).upper - s_.q(j)) / joint_rate_[j] + 1e-12);
+      }
+    }
+    for (;;) {
+      int link_arg = -1;
+      int pair_arg = -1;
+      double dt_min = dt;
+      for (int l = 0; l < hand_.num_links(); ++l) {
+        if (!Moving(l)) continue;
+        double gap = object_gap_[l].bound();
+        if (m_.options.table) gap = std::min(gap, m_.LowestZ(l, s_.X_OL[l]));
+        const double t = std::max(0.0, gap - 0.5 * tol_) / link_rate_[l];
+        if (t < dt_min) {
+          dt_min = t;
+          link_arg = l;
+          pair_arg = -1;
+        }
+      }
+      for (std::size_t p = 0; p < pair_gap_.size(); ++p) {
+        const LinkPair& pair = m_.self_pairs[p];
+        if (!Moving(pair.a) && !Moving(pair.b)) continue;
+        const double t = std::max(0.0, pair_gap_[p].bound() - 0.5 * tol_) / PairRate(p);
+        if (t < dt_min) {
+          dt_min = t;
+          pair_arg = static_cast<int>(p);
+          link_arg = -1;
+        }
+      }
+      if (link_arg >= 0 && !object_gap_[link_arg].fresh) {
+        RefreshObject(link_arg);
+      } else if (pair_arg >= 0 && !pair_gap_[pair_arg].fresh) {
+        RefreshPair(pair_arg);
+      } else {
+        return dt_min;
+      }
+    }
+  }
+
+  void Advance(double dt) {
+    for (int k = 0; k < hand_.num_dofs(); ++k) {
+      if (active_[k])
+        s_.dofs(k) = std::min(hand_.dof(k).upper, s_.dofs(k) + grasp_.closing_speed(k) * dt);
+    }
+    for (int l = 0; l < hand_.num_links(); ++l) {
+      if (link_rate_[l] > 0) {
+        object_gap_[l].moved += link_rate_[l] * dt;
+        object_gap_[l].fresh = false;
+      }
+    }
+    for (std::size_t p = 0; p < pair_gap_.size(); ++p) {
+      const double rate = PairRate(p);
+      if (rate > 0) {
+        pair_gap_[p].moved += rate * dt;
+        pair_gap_[p].fresh = false;
+      }
+    }
+  }
+
+  const SimModel& m_;
+  const hands::HandModel& hand_;
+  const hands::GraspType& grasp_;
+  SimState& s_;
+  const double tol_;
+  std::vector<bool> active_;  // per DOF
+  std::vector<bool> blocked_;
+  std::vector<double> joint_rate_, link_rate_;
+  std::vector<LazyGap> object_gap_;
+  std::vector<LazyGap> pair_gap_;
+};
+
+}  // namespace
+
+void Close(const SimModel& model, const hands::GraspType& grasp, SimState* state) {
+  Closing(model, grasp, state).Run();
+}
+
+}  // namespace graspx::planner::internal

@@ -1,0 +1,57 @@
+#pragma once
+// The phases of one kinematic grasp (docs/planner.md, "One grasp"): the
+// approach along +z_P, the closing of the fingers and the contacts of the
+// final grasp. Each is a function of the constant model (sim_model.h), the
+// grasp type and the scratch state below.
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sim_model.h"
+
+namespace graspx::planner::internal {
+
+/// The scratch state of one simulated grasp.
+struct SimState {
+  VectorXd dofs;   ///< DOF values (rad)
+  VectorXd broke;  ///< per DOF: the DOF value at Barrett breakaway (+inf: engaged)
+  VectorXd q;      ///< joint positions (rad)
+  Isometry3d X_OH = Isometry3d::Identity();
+  std::vector<Isometry3d> X_OL;  ///< link poses in O
+  int queries = 0;               ///< distance queries (diagnostic)
+
+  /// Recomputes q and X_OL from dofs, broke and X_OH.
+  void Update(const SimModel& model);
+};
+
+/// How the approach ended.
+enum class ApproachEnd {
+  kTouched,  ///< a link came within the contact tolerance of the object
+  kTable,    ///< a link met the table first
+  kPassed,   ///< travelled `max_travel` without touching the object
+  kInside,   ///< the hand already intersected the object at the start
+};
+
+/// Translates the hand along `dir_O` (unit) by conservative advancement
+/// until the first contact with the object or the table, or `max_travel`
+/// (m). Updates the state; `*travel` is the distance moved.
+ApproachEnd Approach(const SimModel& model, const Vector3d& dir_O, double max_travel,
+                     SimState* state, double* travel);
+
+/// Closes every DOF of positive closing speed towards its upper limit in
+/// common (fictitious) time; a link within the contact tolerance of any body
+/// (the object, the table, a link it may collide with) stops, and so does
+/// every DOF moving it, except the Barrett breakaway (docs/planner.md).
+void Close(const SimModel& model, const hands::GraspType& grasp, SimState* state);
+
+/// The contacts of the hand with the object: one per vertex of every contact
+/// region (geometry/contact_region.h) between a link shape within the
+/// contact tolerance of the object and the object, in O, with the normal
+/// into the object and the friction of the link's material at that point.
+std::vector<GraspContact> ObjectContacts(const SimModel& model, SimState* state);
+
+/// True when some link lies within the contact tolerance of the table.
+bool TouchesTable(const SimModel& model, const SimState& state);
+
+}  // namespace graspx::planner::internal
