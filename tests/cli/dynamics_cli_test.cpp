@@ -14,7 +14,7 @@ namespace {
 using nlohmann::json;
 
 const char* kWrap =
-    "simulate --object rice_box --hand barrett --grasp wrap --approach 1.5707963,0,0 --dynamic";
+    "simulate --object rice_box --hand barrett --grasp wrap --approach 1.5707963,3.69599135716446,0 --dynamic";
 
 TEST(DynamicsCli, SimulateDynamicJsonHasTheInterfaceFields) {
   ScratchDir dir;

@@ -29,7 +29,7 @@ class RobustnessCli : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new ScratchDir();
     db_ = (*dir_ / "exp.db").string();
-    for (const char* spec : {"--object orange --model primitive --hand robonaut --grasp thumb_wrap",
+    for (const char* spec : {"--object orange --model primitive --hand barrett --grasp wrap",
                              "--object rice_box --model primitive --hand barrett --grasp wrap",
                              "--object bottle --model primitive --hand barrett --grasp wrap"}) {
       const auto r = RunGraspx("build --db " + db_ + " " + spec + " --grid 9x6x3 --quiet");
@@ -118,7 +118,7 @@ TEST_F(RobustnessCli, LevelsZeroErrorReproducesAndLargeErrorFails) {
 TEST_F(RobustnessCli, DeterministicAcrossThreadsAndSeedsMatter) {
   const std::string base =
       "--object bottle --model primitive --hand barrett --grasp wrap --top 6 "
-      "--errors 0.01,0.02,0.03,0.2 --trials 24 --rotations --rotation-step 0.05 --no-store";
+      "--errors 0.01,0.02,0.03,0.5 --trials 24 --rotations --rotation-step 0.05 --no-store";
   const json a = RunJson(base + " --threads 1");
   const json b = RunJson(base + " --threads 3");
   ASSERT_TRUE(a.is_object() && b.is_object());
@@ -127,7 +127,7 @@ TEST_F(RobustnessCli, DeterministicAcrossThreadsAndSeedsMatter) {
   EXPECT_EQ(a["rotation_tolerance"], b["rotation_tolerance"]);
   // The bottle is symmetric about its axis: any rotation is tolerated.
   EXPECT_NEAR(a["rotation_tolerance"].get<double>(), M_PI, 1e-12);
-  // 20 cm off: no grasp holds.
+  // 50 cm off (beyond the flat hand's 30 cm span): no grasp holds.
   EXPECT_EQ(a["levels"][3]["successes"], 0);
   EXPECT_LE(a["levels"][3]["success_rate"].get<double>(),
             a["levels"][2]["success_rate"].get<double>());
@@ -146,7 +146,7 @@ TEST_F(RobustnessCli, DeterministicAcrossThreadsAndSeedsMatter) {
 
 TEST_F(RobustnessCli, OrangeToleratesAnyRotation) {
   const json doc = RunJson(
-      "--object orange --model primitive --hand robonaut --grasp thumb_wrap --top 2 --errors 0 "
+      "--object orange --model primitive --hand barrett --grasp wrap --top 2 --errors 0 "
       "--trials 2 --rotations --rotation-step 0.1745329251994 --no-store");
   ASSERT_TRUE(doc.is_object());
   EXPECT_NEAR(doc["rotation_tolerance"].get<double>(), M_PI, 1e-12);
@@ -163,7 +163,7 @@ TEST_F(RobustnessCli, StoresRobustnessWritesCsvAndSvg) {
   const std::string csv = (out / "levels.csv").string();
   const std::string svg = (out / "chart.svg").string();
   const auto r = RunGraspx("robustness --db " + db +
-                           " --object rice_box --model primitive --hand barrett --grasp wrap "
+                           " --object bottle --model primitive --hand barrett --grasp wrap "
                            "--top 3 --errors 0,0.02 --trials 6 --rotations --rotation-step 0.2 "
                            "--csv " +
                            csv + " --svg " + svg + " --json");
@@ -174,7 +174,7 @@ TEST_F(RobustnessCli, StoresRobustnessWritesCsvAndSvg) {
   // The database ranks these grasps by their stored success rate now.
   const auto d = database::ExperienceDb::Open(db, database::OpenMode::kReadOnly);
   database::GraspFilter f;
-  f.object = "rice_box";
+  f.object = "bottle";
   f.model = "primitive";
   f.hand = "barrett";
   f.grasp = "wrap";
@@ -224,7 +224,7 @@ TEST_F(RobustnessCli, StoresRobustnessWritesCsvAndSvg) {
                                        std::filesystem::perms::others_read);
   if (::access(db.c_str(), W_OK) != 0) {  // (root can write anyway)
     const auto ro = RunGraspx("robustness --db " + db +
-                              " --object rice_box --model primitive --hand barrett --grasp wrap "
+                              " --object bottle --model primitive --hand barrett --grasp wrap "
                               "--top 2 --errors 0 --trials 2 --json");
     ASSERT_EQ(ro.exit_code, 0) << ro.err;
     EXPECT_EQ(json::parse(ro.out)["stored"], 0);
@@ -234,7 +234,7 @@ TEST_F(RobustnessCli, StoresRobustnessWritesCsvAndSvg) {
                                std::filesystem::perm_options::add);
   // The human-readable table.
   const auto h = RunGraspx("robustness --db " + db +
-                           " --object rice_box --model primitive --hand barrett --grasp wrap "
+                           " --object bottle --model primitive --hand barrett --grasp wrap "
                            "--top 2 --errors 0,0.01 --trials 4 --no-store");
   ASSERT_EQ(h.exit_code, 0) << h.err;
   EXPECT_NE(h.out.find("success rate"), std::string::npos);
@@ -286,8 +286,9 @@ TEST_F(RobustnessCli, BadInputExitsTwoNamingTheValue) {
       // The bottle's full model has no grasps in this database.
       {"--db " + db_ + " --object bottle --model full" + common, "no stored"},
       {"--db " + db_ + " --object mug --model primitive" + common, "mug"},
-      // The Barrett hand has no stored orange grasps (only the Robonaut's).
-      {"--db " + db_ + " --object orange --model primitive" + common, "no stored"},
+      // The Robonaut hand has no stored orange grasps (only the Barrett's).
+      {"--db " + db_ + " --object orange --model primitive --hand robonaut --grasp thumb_wrap --errors 0",
+       "no stored"},
       {"--db " + db_ + " --object rice_box --model primitive" + common + " --lift", "--lift"},
       {"--db " + db_ + " --object rice_box --model primitive" + common +
            " --rotations --rotation-step 1e-9",

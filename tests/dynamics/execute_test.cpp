@@ -17,8 +17,23 @@ namespace {
 
 using namespace graspx::geometry;  // NOLINT: shapes and meshes
 
+// The controller tests use a fixed 1 kg cardboard box of 60 x 120 x 190 mm
+// standing upright (an earlier rice-box model), so that they pin the
+// controller and not the built-in object models, which docs/objects.md may
+// revise (the rice box is 65 x 140 x 200 mm now).
+objects::Object TestBox() {
+  objects::Object::Spec spec;
+  spec.name = "box";
+  spec.model = "primitive";
+  spec.mass = 1.0;
+  spec.material = "cardboard";
+  return objects::Object::FromPrimitives(
+      {Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))},
+      spec);
+}
+
 struct Fixture {
-  objects::Object object = objects::LoadObject("rice_box");
+  objects::Object object = TestBox();
   const hands::HandModel& hand = hands::BuiltinHand("barrett");
   planner::GraspSimulator sim{object, hand};
   Eigen::Isometry3d Pregrasp(const std::string& grasp, double theta, double phi, double psi) {
@@ -302,15 +317,14 @@ TEST(ExecuteGrasp, RobonautWrapRuns) {
   const auto& hand = hands::BuiltinHand("robonaut");
   const objects::Object bottle = objects::LoadObject("bottle");
   planner::GraspSimulator sim(bottle, hand);
-  const auto& g = hand.FindGraspType("wrap");
+  const auto& g = hand.FindGraspType("thumb_wrap");
   planner::Approach a;
   a.theta = M_PI / 2;
   GraspLog log;
   DynamicOptions opt;
   opt.close_time = 1.5;
   const DynamicOutcome out = ExecuteGrasp(bottle, hand, g, sim.PregraspPose(g, a), 0.0, opt, &log);
-  EXPECT_EQ(log.sensor_names.size(),
-            4u);  // the four closing fingers (thumb and palm pad do not close)
+  EXPECT_EQ(log.sensor_names.size(), 5u);  // the thumb and the four fingers close
   EXPECT_LT(out.max_penetration, 0.002);
   EXPECT_GT(out.sim_time, 1.5);
 }

@@ -143,7 +143,8 @@ TEST(GraspTypes, BuiltinHandsHaveTheDocumentedTypes) {
 
 TEST(GraspTypes, OpposedThumbPreshapesPutThumbInFrontOfPalm) {
   // In P, +z points out of the palm. Thumb-opposed grasps bring the thumb tip
-  // in front of the palm; the wrap and platform keep it in the palm plane.
+  // in front of the palm, the wrap (abducted thumb, spherical) half way; the
+  // platform keeps it in the palm plane.
   const HandModel& hand = BuiltinHand("robonaut");
   const Eigen::Isometry3d X_PH = hand.X_HP().inverse();
   auto thumb_z = [&](const std::string& grasp) {
@@ -154,11 +155,18 @@ TEST(GraspTypes, OpposedThumbPreshapesPutThumbInFrontOfPalm) {
   ASSERT_EQ(hand.fingertips()[0].name, "thumb");
   for (const char* g : {"thumb_wrap", "four_finger_thumb", "precision_disc"})
     EXPECT_GT(thumb_z(g), 0.03) << g;
-  for (const char* g : {"wrap", "platform"}) EXPECT_LT(thumb_z(g), 0.01) << g;
-  // Platform: flat hand and slow (or no) finger motion.
+  EXPECT_GT(thumb_z("wrap"), 0.01);
+  EXPECT_LT(thumb_z("wrap"), thumb_z("thumb_wrap"));
+  EXPECT_LT(thumb_z("platform"), 0.01);
+  // Platform: flat hand; only the finger base joints close (straight
+  // fingers), the thumb stays.
   const auto& platform = hand.FindGraspType("platform");
   EXPECT_EQ(platform.preshape.norm(), 0.0);
-  EXPECT_LE(platform.closing_speed.maxCoeff(), 0.1 + 1e-12);
+  for (int i = 0; i < hand.num_dofs(); ++i) {
+    const std::string& dof = hand.dofs()[i].name;
+    const bool base = dof == "index_j1" || dof == "middle_j1" || dof == "ring_j0" || dof == "little_j0";
+    EXPECT_EQ(platform.closing_speed[i] > 0, base) << dof;
+  }
 }
 
 TEST(GraspTypes, FingersCloseTowardsApproachDirection) {

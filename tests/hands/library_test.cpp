@@ -55,9 +55,14 @@ TEST(Library, BuiltinHandsLoad) {
   // Palm frame at the palm surface, +z approach.
   EXPECT_TRUE(barrett.X_HP().translation().isApprox(Eigen::Vector3d(0, 0, 0.08)));
   EXPECT_TRUE(barrett.approach_P().isApprox(Eigen::Vector3d::UnitZ()));
-  // Masses from source B; tactile pads on the palm and the three distal links.
+  // Masses from source B; tactile pads on the three distal links only (the
+  // seed's sensors; GraspIt!'s Barrett palm is bare plastic).
   EXPECT_DOUBLE_EQ(barrett.link(barrett.FindLink("f1_distal")).mass, 0.041377);
-  EXPECT_EQ(barrett.tactile_links().size(), 4u);
+  EXPECT_EQ(barrett.tactile_links().size(), 3u);
+  EXPECT_EQ(barrett.link(0).material, "plastic");
+  EXPECT_EQ(barrett.link(barrett.FindLink("f1_proximal")).material, "wood");
+  for (int l : barrett.tactile_links())
+    for (const auto& s : barrett.link(l).sensors) EXPECT_EQ(s.material, "rubber") << s.name;
   for (int l : barrett.tactile_links()) EXPECT_TRUE(barrett.link(l).tactile);
   // Finger links carry capsules from the JSON; the palm its URDF cylinder.
   const Link& prox = barrett.link(barrett.FindLink("f3_proximal"));
@@ -77,7 +82,8 @@ TEST(Library, BuiltinHandsLoad) {
   EXPECT_EQ(robonaut.num_joints(), 18);
   EXPECT_EQ(robonaut.num_dofs(), 12);
   EXPECT_EQ(robonaut.num_links(), 19);
-  EXPECT_EQ(robonaut.tactile_links().size(), 6u);
+  EXPECT_EQ(robonaut.tactile_links().size(), 5u);  // the five distal links
+  EXPECT_EQ(robonaut.link(0).material, "metal");
   // Sensor normals point out of the link's closing side: at q = 0 the finger
   // pads face +z of H (the palm normal).
   const auto X_HL = ForwardKinematics(robonaut, Eigen::VectorXd::Zero(robonaut.num_joints()));

@@ -51,8 +51,8 @@ TEST(LibraryTest, BuiltinObjectsAreRealisticAndRestOnTheTable) {
     double mass, height;
   };
   for (const Expect& e :
-       {Expect{"bottle", 0.6, 0.22}, Expect{"mug", 0.35, 0.081}, Expect{"rice_box", 1.0, 0.19},
-        Expect{"zip_disc_box", 0.15, 0.03}, Expect{"orange", 0.2, 0.072}}) {
+       {Expect{"bottle", 0.6, 0.22}, Expect{"mug", 0.35, 0.081}, Expect{"rice_box", 1.0, 0.2},
+        Expect{"zip_disc_box", 0.15, 0.03}, Expect{"orange", 0.2, 0.074}}) {
     for (const char* model : {"full", "primitive"}) {
       SCOPED_TRACE(std::string(e.name) + "/" + model);
       const Object o = LoadObject(e.name, model);
@@ -91,8 +91,12 @@ TEST(LibraryTest, FullMugIsHollowWithOpenTopAndHandle) {
   // The cavity is empty above the 6 mm bottom, all the way up to the open top.
   for (double z : {0.01, 0.04, 0.078, 0.085}) EXPECT_FALSE(Occupied(full, Vector3d(0, 0, z)));
   EXPECT_TRUE(Occupied(full, Vector3d(0, 0, 0.003)));       // bottom
-  EXPECT_TRUE(Occupied(full, Vector3d(-0.037, 0, 0.079)));  // rim, -x side
-  EXPECT_TRUE(Occupied(full, Vector3d(0, 0.037, 0.05)));    // wall
+  // The wall is a tube, 6 mm thick (FCL collides with its surface: the probe
+  // reaches both faces from the middle of the wall).
+  EXPECT_TRUE(Occupied(full, Vector3d(-0.037, 0, 0.079), 0.0035));  // rim, -x side
+  EXPECT_TRUE(Occupied(full, Vector3d(0, 0.037, 0.05), 0.0035));    // wall
+  EXPECT_FALSE(Occupied(full, Vector3d(0, 0.0325, 0.05)));          // inside the wall
+  EXPECT_FALSE(Occupied(full, Vector3d(0, 0.0415, 0.05)));          // outside the wall
   EXPECT_FALSE(Occupied(full, Vector3d(0.05, 0, 0.043)));   // through the handle
   EXPECT_TRUE(Occupied(full, Vector3d(0.062, 0, 0.043)));   // handle bar
   EXPECT_TRUE(Occupied(solid, Vector3d(0, 0, 0.04)));

@@ -344,9 +344,9 @@ TEST_F(KinematicSweep, CylinderZeroErrorReproducesLargeErrorFailsAndThreadsAgree
 }
 
 TEST_F(KinematicSweep, SymmetricObjectsTolerateAnyRotation) {
-  // A cylinder standing on its axis (Barrett wrap) and the orange's primitive,
-  // a sphere (Robonaut thumb wrap: the Barrett hand cannot wrap the small
-  // orange without touching the table): a yaw error about the vertical axis
+  // A cylinder standing on its axis and the orange's primitive, a sphere
+  // (both Barrett wrap; fingers that touch the table while closing stop there,
+  // as in GraspIt!'s autoGrasp): a yaw error about the vertical axis
   // through the object's centre changes nothing, so a grasp holds at every
   // angle up to pi.
   const objects::Object can = MakeObject(
@@ -357,7 +357,7 @@ TEST_F(KinematicSweep, SymmetricObjectsTolerateAnyRotation) {
     std::string hand, grasp, grid;
   };
   for (const Case& c :
-       {Case{&can, "barrett", "wrap", "5x4x3"}, Case{&orange, "robonaut", "thumb_wrap", "9x6x3"}}) {
+       {Case{&can, "barrett", "wrap", "5x4x3"}, Case{&orange, "barrett", "wrap", "9x6x3"}}) {
     const hands::HandModel& hand = hands::BuiltinHand(c.hand);
     const GraspSimulator sim(*c.object, hand);
     std::vector<RobustGrasp> grasps = ForceClosureGrasps(sim, c.grasp, c.grid, 2);

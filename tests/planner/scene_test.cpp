@@ -275,7 +275,7 @@ TEST(Scene, NoGraspComesThroughAWall) {
 }
 
 TEST(Scene, RobonautBesideAWall) {
-  static const Experience e = MakeExperience("bottle", "robonaut", "wrap", "5x8x3");
+  static const Experience e = MakeExperience("bottle", "robonaut", "thumb_wrap", "5x8x3");
   ASSERT_GT(e.grasps.size(), 3u);
   Scene scene = TargetOnly(e, 0.5, 0.0, 0.0);
   SceneBox wall{Vector3d(0.5, 0.04, 0.4), Isometry3d(Eigen::Translation3d(0.5, -0.18, 0.2))};
