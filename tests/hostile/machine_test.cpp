@@ -219,6 +219,7 @@ struct KillStats {
   int killed = 0;        ///< runs killed before they finished
   int mid_sweep = 0;     ///< of those, killed after they had stored rows
   int hot_journals = 0;  ///< kills that left a hot rollback journal
+  int completed = 0;     ///< sweeps completed by resumed runs (then restarted)
 };
 
 /// Kills builds of `args` Rounds() times, then resumes to completion. Even
@@ -232,11 +233,18 @@ struct KillStats {
 /// (graspx export) must read the database and the database must pass
 /// `PRAGMA integrity_check`.
 KillStats KillAndResume(std::vector<std::string> args, const fs::path& db, double startup, bool mpi,
-                        unsigned seed) {
+                        const fs::path& reference, long expected, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> moment(0.0, 1.0);
   KillStats stats;
   for (int round = 0; round < Rounds(); ++round) {
+    if (Rows(db) == expected) {
+      // The resumed runs completed the sweep: check it and start afresh, so
+      // that every round kills a run with work left.
+      ExpectComplete(db, reference, expected);
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(db.string() + suffix);
+      ++stats.completed;
+    }
     const long before = Rows(db);
     Process p(args);
     bool wrote = false;
@@ -310,7 +318,8 @@ KillStats KillAndResume(std::vector<std::string> args, const fs::path& db, doubl
   }
   std::cout << "killed " << stats.killed << " of " << Rounds() << " runs (" << stats.mid_sweep
             << " after they stored rows); " << stats.hot_journals
-            << " left a hot rollback journal\n";
+            << " left a hot rollback journal; resumed runs completed " << stats.completed
+            << " sweep(s)\n";
   Process last(args);
   EXPECT_EQ(last.Wait(), 0) << "the resumed build failed";
   return stats;
@@ -320,7 +329,8 @@ TEST_F(MachineFailures, KilledThreadedBuildsResumeToTheSameRows) {
   ScratchDir dir;
   const std::string grid = "9x17x9";
   ASSERT_EQ(Process(BuildArgs(dir / "reference.db", grid, 2)).Wait(), 0);
-  const KillStats s = KillAndResume(BuildArgs(dir / "k.db", grid, 2), dir / "k.db", 0.3, false, 13);
+  const KillStats s = KillAndResume(BuildArgs(dir / "k.db", grid, 2), dir / "k.db", 0.3, false,
+                                    dir / "reference.db", 9 * 17 * 9, 13);
   EXPECT_GT(s.mid_sweep, 0) << "no build was killed in its sweep";
   ExpectComplete(dir / "k.db", dir / "reference.db", 9 * 17 * 9);
 }
@@ -336,7 +346,8 @@ TEST_F(MachineFailures, KilledMpiBuildsResumeToTheSameRows) {
   std::vector<std::string> args = {"/usr/bin/env",    "mpirun", "--allow-run-as-root",
                                    "--oversubscribe", "-np",    "2"};
   for (const auto& a : BuildArgs(dir / "k.db", grid, 1)) args.push_back(a);
-  const KillStats s = KillAndResume(args, dir / "k.db", 2.0, true, 17);  // mpirun starts in ~1 s
+  const KillStats s = KillAndResume(args, dir / "k.db", 2.0, true,  // mpirun starts in ~1 s
+                                    dir / "reference.db", 12 * 24 * 12, 17);
   EXPECT_GT(s.mid_sweep, 0) << "no MPI build was killed in its sweep";
   ExpectComplete(dir / "k.db", dir / "reference.db", 12 * 24 * 12);
 }

@@ -18,6 +18,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 MESH = os.path.join(HERE, "mesh")
 
+# Collinear points (zero area) and a closed but flat square (every edge
+# twice, opposite directions: zero volume).
+LINE = [(0, 0, 0), (0.1, 0, 0), (0.2, 0, 0), (0.3, 0, 0)]
+SQUARE = [(0, 0, 0), (0.1, 0, 0), (0.1, 0.1, 0), (0, 0.1, 0)]
+FLAT_CLOSED = [(0, 1, 2), (0, 2, 3), (0, 2, 1), (0, 3, 2)]
+
 # A 0.1 m box, outward-oriented triangles (1-based like OBJ in F1).
 V = [(0, 0, 0), (0.1, 0, 0), (0.1, 0.1, 0), (0, 0.1, 0),
      (0, 0, 0.1), (0.1, 0, 0.1), (0.1, 0.1, 0.1), (0, 0.1, 0.1)]
@@ -190,6 +196,14 @@ def main():
         write(os.path.join(MESH, name("nan", kind)), w([(nan, 0, 0)] + V[1:], F))
         write(os.path.join(MESH, name("inf", kind)), w(V[:6] + [(0.1, inf, 0.1)] + V[7:], F))
         write(os.path.join(MESH, name("empty_after_header", kind)), w([], []))
+        # Geometry that parses, in every format (some overridden below).
+        write(os.path.join(MESH, name("enormous", kind)),
+              w([tuple(1e30 * c for c in p) for p in V], F))
+        write(os.path.join(MESH, name("zero_area", kind)), w(LINE, [(0, 1, 2), (1, 2, 3)]))
+        write(os.path.join(MESH, name("zero_volume", kind)), w(SQUARE, FLAT_CLOSED))
+        write(os.path.join(MESH, name("open_box", kind)), w(V, F[:2] + F[4:]))
+        write(os.path.join(MESH, name("non_manifold", kind)),
+              w(V + [(0.05, -0.1, 0.05)], F + [(0, 1, 8)]))
     # Lying counts: headers that promise more than the file holds.
     write(os.path.join(MESH, "lying_count.binary.stl"), stl_binary(V, F, count=50000000))
     write(os.path.join(MESH, "lying_count.ply"), ply_ascii(V, F, nv=100000000))
