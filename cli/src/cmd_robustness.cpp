@@ -341,6 +341,9 @@ Runner SetupRobustness(CLI::App& app) {
            "' is not writable: the grasps' robustness is not stored (--no-store silences this)");
       store = false;
     }
+    // A read-only open first: the database must exist and be a graspx
+    // database (kReadWrite alone would create the schema in an empty file).
+    if (store) database::ExperienceDb::Open(opt->db, database::OpenMode::kReadOnly);
     database::ExperienceDb db = database::ExperienceDb::Open(
         opt->db, store ? database::OpenMode::kReadWrite : database::OpenMode::kReadOnly);
     database::GraspFilter filter;
