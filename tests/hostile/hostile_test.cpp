@@ -340,6 +340,8 @@ const std::vector<BrokenDb>& BrokenDbs() {
       {"directory", [](const fs::path& p, const fs::path&) { fs::create_directory(p); },
        "is a directory"},
       {"missing", [](const fs::path&, const fs::path&) {}, "no such file", true},
+      {"empty_file", [](const fs::path& p, const fs::path&) { WriteFile(p, ""); },
+       "an empty SQLite file", true},
       {"not_sqlite",
        [](const fs::path& p, const fs::path&) { WriteFile(p, "object,hand\norange,barrett\n"); },
        "broken.db"},

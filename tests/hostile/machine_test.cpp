@@ -490,6 +490,11 @@ TEST_F(MachineFailures, ReadOnlyDatabaseOrDirectoryFailsBeforeAnyWork) {
     EXPECT_LT(seconds, 15.0) << r.err;
   }
   EXPECT_EQ(ReadFile(db), before);
+  // Reading needs no write access (the database at rest has no -wal/-shm).
+  const auto read = RunGraspx("export --db '" + db.string() + "' --output '" +
+                              (dir / "read.csv").string() + "'");
+  EXPECT_EQ(read.exit_code, 0) << read.err;
+  EXPECT_EQ(ReadFile(db), before);
 }
 
 }  // namespace
