@@ -23,7 +23,7 @@ planner::GraspOutcome ToGraspOutcome(const DynamicOutcome& o, const Eigen::Isome
   g.joints = o.joints;
   g.X_OH = o.X_OH;
   g.X_OH_pregrasp = X_OH_start;
-  g.approach_travel = (o.X_OH.translation() - X_OH_start.translation()).norm();
+  g.approach_travel = o.approach_travel;
   return g;
 }
 
@@ -31,8 +31,9 @@ std::string DynamicExtraJson(const DynamicOutcome& o, bool lift_test) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "{\"final_grasp_force\":%.9g,\"object_displacement\":%.9g,\"max_penetration\":%.9g,"
-                "\"lifted\":%s,\"sim_time\":%.9g,\"wall_time\":%.9g}",
+                "\"table_contact\":%s,\"lifted\":%s,\"sim_time\":%.9g,\"wall_time\":%.9g}",
                 o.final_grasp_force, o.object_displacement, o.max_penetration,
+                o.table_contact ? "true" : "false",
                 lift_test ? (o.lifted ? "true" : "false") : "null", o.sim_time, o.wall_time);
   return buf;
 }

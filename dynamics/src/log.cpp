@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "graspx/dynamics/execute.h"
+#include "graspx/dynamics/grasp_log.h"
 
 namespace graspx::dynamics {
 

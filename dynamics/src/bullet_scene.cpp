@@ -1,0 +1,581 @@
+// The Bullet world of a dynamic grasp execution (see bullet_scene.h).
+#include "bullet_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+
+#include "bullet_shapes.h"
+#include "graspx/dynamics/tactile.h"
+#include "graspx/hands/kinematics.h"
+#include "graspx/planner/materials.h"
+
+namespace graspx::dynamics {
+
+using Eigen::Isometry3d;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+HandMaterials DefaultHandMaterials(const hands::HandModel& hand,
+                                   const std::string& object_material) {
+  HandMaterials m;
+  m.object = object_material;
+  for (const hands::Link& link : hand.links()) {
+    m.link.push_back(planner::HandLinkMaterial(link.tactile));
+    m.pad.emplace_back(link.sensors.size(), m.link.back());
+  }
+  return m;
+}
+
+namespace {
+
+// The first link of l's chain (the child of the first joint out of the
+// root), or -1 for the root.
+int ChainBase(const hands::HandModel& hand, int l) {
+  if (hand.link(l).parent_joint < 0) return -1;
+  while (hand.joint(hand.link(l).parent_joint).parent_link != 0)
+    l = hand.joint(hand.link(l).parent_joint).parent_link;
+  return l;
+}
+
+}  // namespace
+
+std::pair<double, double> JointRange(const hands::HandModel& hand, int j) {
+  const hands::Joint& joint = hand.joint(j);
+  const hands::Dof& dof = hand.dof(hand.dof_of_joint(j));
+  const hands::Coupling& c = dof.joints[hand.coupling_of_joint(j)];
+  double a = c.ratio * dof.lower + c.offset, b = c.ratio * dof.upper + c.offset;
+  if (a > b) std::swap(a, b);
+  const double lower = std::max(joint.lower, a), upper = std::min(joint.upper, b);
+  return lower <= upper ? std::make_pair(lower, upper) : std::make_pair(joint.lower, joint.upper);
+}
+
+bool LinksCollide(const hands::HandModel& hand, int a, int b) {
+  if (a == b) return false;
+  const int ca = ChainBase(hand, a), cb = ChainBase(hand, b);
+  if (ca >= 0 && ca == cb) return false;  // the same finger chain
+  if (ca < 0 && b == cb) return false;    // the palm and a chain's first link
+  if (cb < 0 && a == ca) return false;
+  return true;
+}
+
+namespace {
+
+constexpr int kGroupTable = 1;
+constexpr int kGroupHand = 2;
+constexpr int kGroupObject = 4;
+constexpr int kTableIndex = -1;   // btCollisionObject user index of the table
+constexpr int kObjectIndex = -2;  // ... of the object (hand bodies: their index)
+
+/// Body frame B of a rigid body: origin at the COM, axes the principal axes.
+struct MassFrame {
+  Isometry3d X_FB = Isometry3d::Identity();  // B in the frame F of the inputs
+  Vector3d principal = Vector3d::Zero();
+  double mass = 0.0;
+};
+
+MassFrame PrincipalFrame(double mass, const Vector3d& p_FCm, const Matrix3d& I_F) {
+  MassFrame mf;
+  mf.mass = mass;
+  Eigen::SelfAdjointEigenSolver<Matrix3d> es(0.5 * (I_F + I_F.transpose()));
+  Matrix3d R = es.eigenvectors();
+  if (R.determinant() < 0) R.col(2) = -R.col(2);
+  mf.X_FB.linear() = R;
+  mf.X_FB.translation() = p_FCm;
+  mf.principal = es.eigenvalues().cwiseMax(1e-9);
+  return mf;
+}
+
+// Rotation taking z onto `axis` (unit).
+Matrix3d ZToAxis(const Vector3d& axis) {
+  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis).toRotationMatrix();
+}
+
+struct HandBody {
+  btRigidBody* rb = nullptr;
+  Isometry3d X_HB0 = Isometry3d::Identity();  // body frame in H at the start
+  std::vector<int> child_links;               // compound child index -> link
+  std::vector<int> links;                     // the links of the body
+};
+
+class GraspWorld;
+
+}  // namespace
+
+struct BulletScene::Impl {
+  const objects::Object& object;
+  const hands::HandModel& hand;
+  SceneParams params;
+  MovingParts moving;
+  std::unique_ptr<btDefaultCollisionConfiguration> config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<GraspWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> rigid_bodies;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints;
+  btRigidBody* table = nullptr;
+  btRigidBody* obj = nullptr;
+  Isometry3d X_OB_obj = Isometry3d::Identity();  // object body frame in O
+  std::vector<HandBody> bodies;                  // [0]: the root (kinematic)
+  std::vector<int> link_body;
+  std::vector<Isometry3d> X_BL;  // link frame in its body frame
+  std::vector<btHingeConstraint*> hinge;  // per joint (moving only)
+  Eigen::VectorXd q_lock;                 // joint positions of the preshape
+  Isometry3d X_WH = Isometry3d::Identity();
+  // Friction: per link against the object and the table, per link and pad
+  // against the object, per link pair.
+  std::vector<double> mu_object, mu_table;
+  std::vector<std::vector<double>> mu_pad_object;
+  std::vector<std::vector<double>> mu_links;
+  std::vector<std::vector<bool>> collide;  // per link pair
+
+  Impl(const objects::Object& o, const hands::HandModel& h, const SceneParams& p)
+      : object(o), hand(h), params(p) {}
+  ~Impl();
+
+  btRigidBody* AddBody(double mass, const Vector3d& inertia, btCollisionShape* shape,
+                       const Isometry3d& X_WB, int group, int mask, int index);
+  void BuildTable(const HandMaterials& m);
+  void BuildObject();
+  void BuildHand(const hands::GraspType& grasp);
+  void BuildHinges();
+  /// Friction tables and the link pairs that collide (validates materials).
+  void SetupContactRules(const HandMaterials& m);
+  /// Link pairs that touch at the preshape (within `threshold`, m) do not
+  /// collide in this execution: they touch by construction of the model
+  /// (the Barrett's proximal capsules end on the palm at their joints).
+  void ExcludePairsTouchingAtStart(double threshold);
+  /// Hand body pairs without any colliding link pair never meet.
+  void IgnoreNonCollidingBodies();
+
+  int LinkOf(const btCollisionObject* c, int child) const {
+    const int b = c->getUserIndex();
+    if (b < 0 || child < 0 || child >= static_cast<int>(bodies[b].child_links.size())) return -1;
+    return bodies[b].child_links[child];
+  }
+  Isometry3d LinkPose(int l) const {
+    return Eg(bodies[link_body[l]].rb->getWorldTransform()) * X_BL[l];
+  }
+  /// Fixes up the points of the last collision detection: drops hand-hand
+  /// points of links that do not collide, sets every hand point's friction.
+  void FixupContacts();
+};
+
+namespace {
+
+/// The dynamics world with the contact fix-up between collision detection
+/// and the solver.
+class GraspWorld : public btDiscreteDynamicsWorld {
+ public:
+  GraspWorld(btDispatcher* d, btBroadphaseInterface* b, btConstraintSolver* s,
+             btCollisionConfiguration* c, std::function<void()> fixup)
+      : btDiscreteDynamicsWorld(d, b, s, c), fixup_(std::move(fixup)) {}
+  void performDiscreteCollisionDetection() override {
+    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    fixup_();
+  }
+
+ private:
+  std::function<void()> fixup_;
+};
+
+}  // namespace
+
+BulletScene::Impl::~Impl() {
+  if (!world) return;
+  for (auto& c : constraints) world->removeConstraint(c.get());
+  for (auto& b : rigid_bodies) world->removeRigidBody(b.get());
+}
+
+btRigidBody* BulletScene::Impl::AddBody(double mass, const Vector3d& inertia,
+                                        btCollisionShape* shape, const Isometry3d& X_WB,
+                                        int group, int mask, int index) {
+  btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shape, Bt(inertia));
+  ci.m_startWorldTransform = Bt(X_WB);
+  auto body = std::make_unique<btRigidBody>(ci);
+  body->setActivationState(DISABLE_DEACTIVATION);
+  body->setUserIndex(index);
+  body->setRestitution(0.0);
+  btRigidBody* p = body.get();
+  world->addRigidBody(p, group, mask);
+  rigid_bodies.push_back(std::move(body));
+  return p;
+}
+
+void BulletScene::Impl::BuildTable(const HandMaterials& m) {
+  // A static 4 m x 4 m x 0.2 m slab with its top at z = 0 (a box, not a
+  // plane: a plane's infinite bounds would test every piece of a decomposed
+  // object against it).
+  auto slab = std::make_unique<btBoxShape>(btVector3(2.0, 2.0, 0.1));
+  slab->setMargin(0.002);
+  Isometry3d X_WT = Isometry3d::Identity();
+  X_WT.translation() = Vector3d(0, 0, -0.1);
+  table = AddBody(0, Vector3d::Zero(), slab.get(), X_WT, kGroupTable, kGroupHand | kGroupObject,
+                  kTableIndex);
+  shapes.push_back(std::move(slab));
+  // The object's friction is 1, so Bullet's product rule gives the table's.
+  table->setFriction(planner::FrictionCoefficient(m.object, m.table));
+}
+
+void BulletScene::Impl::BuildObject() {
+  const auto& mp = object.mass_properties();
+  const MassFrame mf = PrincipalFrame(mp.mass, mp.p_OScm, mp.I_SScm_O);
+  X_OB_obj = mf.X_FB;
+  auto compound = std::make_unique<btCompoundShape>();
+  for (PlacedShape& ps : ObjectShapes(object, X_OB_obj.inverse())) {
+    compound->addChildShape(Bt(ps.X_BS), ps.shape.get());
+    shapes.push_back(std::move(ps.shape));
+  }
+  obj = AddBody(mf.mass, mf.principal, compound.get(), X_OB_obj, kGroupObject,
+                kGroupHand | kGroupTable, kObjectIndex);
+  shapes.push_back(std::move(compound));
+  obj->setFriction(1.0);
+}
+
+void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
+  // Links merged into bodies across welded joints; the root body is
+  // kinematic (held by the arm).
+  const int nl = hand.num_links();
+  q_lock = hands::JointPositions(hand, grasp.preshape);
+  const auto X_HL = hands::ForwardKinematics(hand, q_lock);
+  link_body.assign(nl, 0);
+  bodies.assign(1, HandBody{});
+  std::vector<int> body_joint(1, -1);
+  for (int l = 1; l < nl; ++l) {
+    const int j = hand.link(l).parent_joint;
+    if (j >= 0 && moving.joint[j]) {
+      bodies.push_back(HandBody{});
+      body_joint.push_back(j);
+      link_body[l] = static_cast<int>(bodies.size()) - 1;
+    } else {
+      link_body[l] = j >= 0 ? link_body[hand.joint(j).parent_link] : 0;
+    }
+  }
+  for (int l = 0; l < nl; ++l) bodies[link_body[l]].links.push_back(l);
+  X_BL.assign(nl, Isometry3d::Identity());
+  const int mask = kGroupObject | kGroupTable | (params.self_collision ? kGroupHand : 0);
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    HandBody& hb = bodies[b];
+    double mass = 0;
+    Vector3d c = Vector3d::Zero();
+    for (int l : hb.links) {
+      mass += hand.link(l).mass;
+      c += hand.link(l).mass * (X_HL[l] * hand.link(l).p_LLcm);
+    }
+    Matrix3d I = Matrix3d::Zero();
+    if (mass > 1e-6) {
+      c /= mass;
+      for (int l : hb.links) {
+        const auto& lk = hand.link(l);
+        const Matrix3d R = X_HL[l].linear();
+        const Vector3d d = X_HL[l] * lk.p_LLcm - c;
+        I += R * lk.I_LLcm * R.transpose() +
+             lk.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+      }
+    } else {
+      mass = 1e-3;
+      c = X_HL[b == 0 ? 0 : hand.joint(body_joint[b]).child_link].translation();
+      I = 1e-8 * Matrix3d::Identity();
+    }
+    MassFrame mf = PrincipalFrame(mass, c, I);
+    if (b == 0) mf.X_FB = Isometry3d::Identity();
+    hb.X_HB0 = mf.X_FB;
+    auto compound = std::make_unique<btCompoundShape>();
+    for (int l : hb.links) {
+      X_BL[l] = hb.X_HB0.inverse() * X_HL[l];
+      for (const auto& sh : hand.link(l).collision) {
+        std::unique_ptr<btConvexShape> s = HandShape(sh);
+        compound->addChildShape(Bt(X_BL[l] * sh.X_LS), s.get());
+        hb.child_links.push_back(l);
+        shapes.push_back(std::move(s));
+      }
+    }
+    const Isometry3d X_WB = X_WH * hb.X_HB0;
+    hb.rb = AddBody(b == 0 ? 0.0 : mass, b == 0 ? Vector3d::Zero() : mf.principal,
+                    compound.get(), X_WB, kGroupHand, mask, b);
+    shapes.push_back(std::move(compound));
+    if (b == 0)
+      hb.rb->setCollisionFlags(hb.rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    hb.rb->setFriction(1.0);  // every hand point's friction is set in FixupContacts
+    hb.rb->setDamping(0.0, 0.0);
+  }
+}
+
+void BulletScene::Impl::BuildHinges() {
+  // Hinges for the moving joints (angle = q by construction: at q = 0 the
+  // child link frame coincides with J), with the joint limits.
+  hinge.assign(hand.num_joints(), nullptr);
+  for (int j = 0; j < hand.num_joints(); ++j) {
+    if (!moving.joint[j]) continue;
+    const auto& jt = hand.joint(j);
+    const int bp = link_body[jt.parent_link], bc = link_body[jt.child_link];
+    Isometry3d Rz = Isometry3d::Identity();
+    Rz.linear() = ZToAxis(jt.axis_J);
+    const Isometry3d frameA = X_BL[jt.parent_link] * jt.X_PJ * Rz;
+    const Isometry3d frameB = X_BL[jt.child_link] * Rz;
+    auto h = std::make_unique<btHingeConstraint>(*bodies[bp].rb, *bodies[bc].rb, Bt(frameA),
+                                                 Bt(frameB), true);
+    const auto [lower, upper] = JointRange(hand, j);
+    h->setLimit(lower, upper, 0.9, 0.3, 1.0);
+    hinge[j] = h.get();
+    // Collisions of the two bodies are decided by LinksCollide, not here.
+    world->addConstraint(h.get(), false);
+    constraints.push_back(std::move(h));
+  }
+}
+
+void BulletScene::Impl::SetupContactRules(const HandMaterials& m) {
+  const int nl = hand.num_links();
+  mu_object.assign(nl, 0.0);
+  mu_table.assign(nl, 0.0);
+  mu_pad_object.assign(nl, {});
+  mu_links.assign(nl, std::vector<double>(nl, 0.0));
+  collide.assign(nl, std::vector<bool>(nl, false));
+  for (int l = 0; l < nl; ++l) {
+    mu_object[l] = planner::FrictionCoefficient(m.link[l], m.object);
+    mu_table[l] = planner::FrictionCoefficient(m.link[l], m.table);
+    for (const std::string& pad : m.pad[l])
+      mu_pad_object[l].push_back(planner::FrictionCoefficient(pad, m.object));
+    for (int k = 0; k < nl; ++k) {
+      mu_links[l][k] = planner::FrictionCoefficient(m.link[l], m.link[k]);
+      collide[l][k] = params.self_collision && LinksCollide(hand, l, k);
+    }
+  }
+}
+
+void BulletScene::Impl::ExcludePairsTouchingAtStart(double threshold) {
+  world->performDiscreteCollisionDetection();
+  const int nm = dispatcher->getNumManifolds();
+  for (int i = 0; i < nm; ++i) {
+    btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(i);
+    if (man->getBody0()->getUserIndex() < 0 || man->getBody1()->getUserIndex() < 0) continue;
+    for (int p = 0; p < man->getNumContacts(); ++p) {
+      const btManifoldPoint& cp = man->getContactPoint(p);
+      if (cp.getDistance() >= threshold) continue;
+      const int la = LinkOf(man->getBody0(), cp.m_index0);
+      const int lb = LinkOf(man->getBody1(), cp.m_index1);
+      if (la < 0 || lb < 0) continue;
+      collide[la][lb] = collide[lb][la] = false;
+    }
+  }
+}
+
+void BulletScene::Impl::IgnoreNonCollidingBodies() {
+  for (int a = 0; a < static_cast<int>(bodies.size()); ++a) {
+    for (int b = a + 1; b < static_cast<int>(bodies.size()); ++b) {
+      bool any = false;
+      for (int la : bodies[a].links)
+        for (int lb : bodies[b].links) any = any || collide[la][lb];
+      if (!any) {
+        bodies[a].rb->setIgnoreCollisionCheck(bodies[b].rb, true);
+        bodies[b].rb->setIgnoreCollisionCheck(bodies[a].rb, true);
+      }
+    }
+  }
+}
+
+void BulletScene::Impl::FixupContacts() {
+  const int nm = dispatcher->getNumManifolds();
+  for (int i = 0; i < nm; ++i) {
+    btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(i);
+    const btCollisionObject* a = man->getBody0();
+    const btCollisionObject* b = man->getBody1();
+    const int ia = a->getUserIndex(), ib = b->getUserIndex();
+    if (ia < 0 && ib < 0) continue;  // object-table: the bodies' product rule
+    for (int p = man->getNumContacts() - 1; p >= 0; --p) {
+      btManifoldPoint& cp = man->getContactPoint(p);
+      const int la = ia >= 0 ? LinkOf(a, cp.m_index0) : -1;
+      const int lb = ib >= 0 ? LinkOf(b, cp.m_index1) : -1;
+      if (ia >= 0 && ib >= 0) {  // hand-hand
+        if (la < 0 || lb < 0 || !collide[la][lb]) {
+          man->removeContactPoint(p);
+          continue;
+        }
+        cp.m_combinedFriction = mu_links[la][lb];
+        continue;
+      }
+      const int link = ia >= 0 ? la : lb;
+      if (link < 0) continue;
+      const int other = ia >= 0 ? ib : ia;
+      if (other == kTableIndex) {
+        cp.m_combinedFriction = mu_table[link];
+        continue;
+      }
+      const Vector3d p_W = Eg(ia >= 0 ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB());
+      const int pad = PadAt(hand.link(link), LinkPose(link).inverse() * p_W, PadRegion{0.0});
+      cp.m_combinedFriction = pad >= 0 ? mu_pad_object[link][pad] : mu_object[link];
+    }
+  }
+}
+
+BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& hand,
+                         const hands::GraspType& grasp, const Isometry3d& X_WH,
+                         const HandMaterials& materials, const SceneParams& params)
+    : impl_(std::make_unique<Impl>(object, hand, params)) {
+  Impl& s = *impl_;
+  s.moving = MovingPartsOf(hand, grasp);
+  s.X_WH = X_WH;
+  s.config = std::make_unique<btDefaultCollisionConfiguration>();
+  s.dispatcher = std::make_unique<btCollisionDispatcher>(s.config.get());
+  s.broadphase = std::make_unique<btDbvtBroadphase>();
+  s.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  s.world = std::make_unique<GraspWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
+                                         s.config.get(), [&s] { s.FixupContacts(); });
+  s.world->setGravity(btVector3(0, 0, -kGravity));
+  s.world->getSolverInfo().m_numIterations = params.solver_iterations;
+  s.SetupContactRules(materials);
+  s.BuildTable(materials);
+  s.BuildObject();
+  s.BuildHand(grasp);
+  s.BuildHinges();
+  if (params.self_collision) s.ExcludePairsTouchingAtStart(5e-4);
+  s.IgnoreNonCollidingBodies();
+}
+
+BulletScene::~BulletScene() = default;
+
+const MovingParts& BulletScene::moving() const { return impl_->moving; }
+
+void BulletScene::ReadJoints(Eigen::VectorXd* q, Eigen::VectorXd* qd) const {
+  const Impl& s = *impl_;
+  const int nj = s.hand.num_joints();
+  q->resize(nj);
+  qd->resize(nj);
+  for (int j = 0; j < nj; ++j) {
+    if (!s.moving.joint[j]) {
+      (*q)(j) = s.q_lock(j);
+      (*qd)(j) = 0.0;
+      continue;
+    }
+    const auto& jt = s.hand.joint(j);
+    const Isometry3d X_WJ = s.LinkPose(jt.parent_link) * jt.X_PJ;
+    const Matrix3d R = X_WJ.linear().transpose() * s.LinkPose(jt.child_link).linear();
+    const Eigen::Quaterniond qt(R);
+    double a = 2.0 * std::atan2(qt.vec().dot(jt.axis_J), qt.w());
+    if (a > M_PI) a -= 2 * M_PI;
+    if (a < -M_PI) a += 2 * M_PI;
+    (*q)(j) = a;
+    const Vector3d wc = Eg(s.bodies[s.link_body[jt.child_link]].rb->getAngularVelocity());
+    const Vector3d wp = Eg(s.bodies[s.link_body[jt.parent_link]].rb->getAngularVelocity());
+    (*qd)(j) = (wc - wp).dot(X_WJ.linear() * jt.axis_J);
+  }
+}
+
+std::vector<Isometry3d> BulletScene::LinkPoses() const {
+  std::vector<Isometry3d> X_WL(impl_->hand.num_links());
+  for (int l = 0; l < impl_->hand.num_links(); ++l) X_WL[l] = impl_->LinkPose(l);
+  return X_WL;
+}
+
+Isometry3d BulletScene::ObjectPose() const {
+  return Eg(impl_->obj->getWorldTransform()) * impl_->X_OB_obj.inverse();
+}
+
+Vector3d BulletScene::ObjectCom() const { return Eg(impl_->obj->getWorldTransform().getOrigin()); }
+
+const Isometry3d& BulletScene::wrist_pose() const { return impl_->X_WH; }
+
+void BulletScene::SetWristPose(const Isometry3d& X_WH) {
+  impl_->X_WH = X_WH;
+  impl_->bodies[0].rb->setWorldTransform(Bt(X_WH * impl_->bodies[0].X_HB0));
+}
+
+void BulletScene::Apply(const std::vector<JointCommand>& commands) {
+  Impl& s = *impl_;
+  const double dt = s.params.step;
+  for (int j = 0; j < s.hand.num_joints(); ++j) {
+    btHingeConstraint* h = s.hinge[j];
+    if (h == nullptr) continue;
+    const JointCommand& c = commands[j];
+    const auto& jt = s.hand.joint(j);
+    if (c.torque != 0.0) {
+      const Vector3d a_W = (s.LinkPose(jt.parent_link) * jt.X_PJ).linear() * jt.axis_J;
+      s.bodies[s.link_body[jt.child_link]].rb->applyTorque(Bt(c.torque * a_W));
+      if (s.link_body[jt.parent_link] != 0)
+        s.bodies[s.link_body[jt.parent_link]].rb->applyTorque(Bt(-c.torque * a_W));
+    }
+    if (c.motor)
+      h->enableAngularMotor(true, c.motor_velocity, c.motor_torque * dt);
+    else
+      h->enableAngularMotor(false, 0, 0);
+  }
+}
+
+void BulletScene::Step() {
+  const double dt = impl_->params.step;
+  impl_->world->stepSimulation(dt, 0, dt);
+}
+
+void BulletScene::DetectCollisions() { impl_->world->performDiscreteCollisionDetection(); }
+
+std::vector<ScenePoint> BulletScene::Contacts() const {
+  const Impl& s = *impl_;
+  std::vector<ScenePoint> out;
+  const double dt = s.params.step;
+  const int nm = s.dispatcher->getNumManifolds();
+  for (int i = 0; i < nm; ++i) {
+    btPersistentManifold* man = s.dispatcher->getManifoldByIndexInternal(i);
+    const btCollisionObject* a = man->getBody0();
+    const btCollisionObject* b = man->getBody1();
+    int ia = a->getUserIndex(), ib = b->getUserIndex();
+    // Canonical order: the hand first, then the object, then the table;
+    // `swap` when Bullet's body 1 is our A.
+    const bool swap = (ib >= 0 && ia < 0) || (ia == kTableIndex && ib == kObjectIndex);
+    for (int p = 0; p < man->getNumContacts(); ++p) {
+      const btManifoldPoint& cp = man->getContactPoint(p);
+      ScenePoint sp;
+      const int la = ia >= 0 ? s.LinkOf(a, cp.m_index0) : -1;
+      const int lb = ib >= 0 ? s.LinkOf(b, cp.m_index1) : -1;
+      // m_normalWorldOnB points from Bullet's B towards A.
+      const Vector3d n = Eg(cp.m_normalWorldOnB);
+      sp.link_a = swap ? lb : la;
+      sp.link_b = swap ? la : lb;
+      sp.p_WA = Eg(swap ? cp.getPositionWorldOnB() : cp.getPositionWorldOnA());
+      sp.p_WB = Eg(swap ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB());
+      sp.n_W = swap ? n : Vector3d(-n);
+      sp.distance = cp.getDistance();
+      sp.normal_force = cp.getAppliedImpulse() / dt;
+      sp.mu = cp.m_combinedFriction;
+      const int other = swap ? ia : ib;
+      const int first = swap ? ib : ia;
+      if (first >= 0)
+        sp.kind = other >= 0             ? PairKind::kHandHand
+                  : other == kTableIndex ? PairKind::kHandTable
+                                         : PairKind::kHandObject;
+      else
+        sp.kind = PairKind::kObjectTable;
+      out.push_back(sp);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+/// Collects whether two objects touch (distance below `threshold`).
+struct TouchCallback : btCollisionWorld::ContactResultCallback {
+  explicit TouchCallback(double t) : threshold(t) {}
+  double threshold;
+  bool touching = false;
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    if (cp.getDistance() < threshold) touching = true;
+    return 0;
+  }
+};
+
+}  // namespace
+
+bool BulletScene::RootTouchesTable(double threshold) const {
+  TouchCallback cb(threshold);
+  impl_->world->contactPairTest(impl_->bodies[0].rb, impl_->table, cb);
+  return cb.touching;
+}
+
+}  // namespace graspx::dynamics
