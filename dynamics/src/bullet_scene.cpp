@@ -10,7 +10,6 @@
 #include <Eigen/Eigenvalues>
 
 #include "bullet_shapes.h"
-#include "graspx/dynamics/tactile.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
 
@@ -20,29 +19,16 @@ using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-HandMaterials DefaultHandMaterials(const hands::HandModel& hand,
-                                   const std::string& object_material) {
+HandMaterials HandMaterialsOf(const hands::HandModel& hand, const std::string& object_material) {
   HandMaterials m;
   m.object = object_material;
   for (const hands::Link& link : hand.links()) {
-    m.link.push_back(planner::HandLinkMaterial(link.tactile));
-    m.pad.emplace_back(link.sensors.size(), m.link.back());
+    m.link.push_back(link.material);
+    m.pad.emplace_back();
+    for (const hands::TactileSensor& sensor : link.sensors) m.pad.back().push_back(sensor.material);
   }
   return m;
 }
-
-namespace {
-
-// The first link of l's chain (the child of the first joint out of the
-// root), or -1 for the root.
-int ChainBase(const hands::HandModel& hand, int l) {
-  if (hand.link(l).parent_joint < 0) return -1;
-  while (hand.joint(hand.link(l).parent_joint).parent_link != 0)
-    l = hand.joint(hand.link(l).parent_joint).parent_link;
-  return l;
-}
-
-}  // namespace
 
 std::pair<double, double> JointRange(const hands::HandModel& hand, int j) {
   const hands::Joint& joint = hand.joint(j);
@@ -52,15 +38,6 @@ std::pair<double, double> JointRange(const hands::HandModel& hand, int j) {
   if (a > b) std::swap(a, b);
   const double lower = std::max(joint.lower, a), upper = std::min(joint.upper, b);
   return lower <= upper ? std::make_pair(lower, upper) : std::make_pair(joint.lower, joint.upper);
-}
-
-bool LinksCollide(const hands::HandModel& hand, int a, int b) {
-  if (a == b) return false;
-  const int ca = ChainBase(hand, a), cb = ChainBase(hand, b);
-  if (ca >= 0 && ca == cb) return false;  // the same finger chain
-  if (ca < 0 && b == cb) return false;    // the palm and a chain's first link
-  if (cb < 0 && a == ca) return false;
-  return true;
 }
 
 namespace {
@@ -124,7 +101,7 @@ struct BulletScene::Impl {
   Isometry3d X_OB_obj = Isometry3d::Identity();  // object body frame in O
   std::vector<HandBody> bodies;                  // [0]: the root (kinematic)
   std::vector<int> link_body;
-  std::vector<Isometry3d> X_BL;  // link frame in its body frame
+  std::vector<Isometry3d> X_BL;           // link frame in its body frame
   std::vector<btHingeConstraint*> hinge;  // per joint (moving only)
   Eigen::VectorXd q_lock;                 // joint positions of the preshape
   Isometry3d X_WH = Isometry3d::Identity();
@@ -147,10 +124,9 @@ struct BulletScene::Impl {
   void BuildHinges();
   /// Friction tables and the link pairs that collide (validates materials).
   void SetupContactRules(const HandMaterials& m);
-  /// Link pairs that touch at the preshape (within `threshold`, m) do not
-  /// collide in this execution: they touch by construction of the model
-  /// (the Barrett's proximal capsules end on the palm at their joints).
-  void ExcludePairsTouchingAtStart(double threshold);
+  /// Link pairs that penetrate deeper than `depth` (m) at the preshape do
+  /// not collide in this execution (the solver would blow them apart).
+  void ExcludePairsPenetratingAtStart(double depth);
   /// Hand body pairs without any colliding link pair never meet.
   void IgnoreNonCollidingBodies();
 
@@ -161,6 +137,14 @@ struct BulletScene::Impl {
   }
   Isometry3d LinkPose(int l) const {
     return Eg(bodies[link_body[l]].rb->getWorldTransform()) * X_BL[l];
+  }
+  /// Friction of link `l` with the object at p_L (link frame): its first pad
+  /// holding the point (hands::OnSensorPatch), else the link's own.
+  double ObjectFriction(int l, const Vector3d& p_L) const {
+    const auto& sensors = hand.link(l).sensors;
+    for (std::size_t i = 0; i < sensors.size(); ++i)
+      if (hands::OnSensorPatch(sensors[i], p_L)) return mu_pad_object[l][i];
+    return mu_object[l];
   }
   /// Fixes up the points of the last collision detection: drops hand-hand
   /// points of links that do not collide, sets every hand point's friction.
@@ -194,8 +178,8 @@ BulletScene::Impl::~Impl() {
 }
 
 btRigidBody* BulletScene::Impl::AddBody(double mass, const Vector3d& inertia,
-                                        btCollisionShape* shape, const Isometry3d& X_WB,
-                                        int group, int mask, int index) {
+                                        btCollisionShape* shape, const Isometry3d& X_WB, int group,
+                                        int mask, int index) {
   btRigidBody::btRigidBodyConstructionInfo ci(mass, nullptr, shape, Bt(inertia));
   ci.m_startWorldTransform = Bt(X_WB);
   auto body = std::make_unique<btRigidBody>(ci);
@@ -259,7 +243,7 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
   }
   for (int l = 0; l < nl; ++l) bodies[link_body[l]].links.push_back(l);
   X_BL.assign(nl, Isometry3d::Identity());
-  const int mask = kGroupObject | kGroupTable | (params.self_collision ? kGroupHand : 0);
+  const int mask = kGroupObject | kGroupTable | (params.self_pairs.empty() ? 0 : kGroupHand);
   for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
     HandBody& hb = bodies[b];
     double mass = 0;
@@ -290,15 +274,16 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
     for (int l : hb.links) {
       X_BL[l] = hb.X_HB0.inverse() * X_HL[l];
       for (const auto& sh : hand.link(l).collision) {
-        std::unique_ptr<btConvexShape> s = HandShape(sh);
-        compound->addChildShape(Bt(X_BL[l] * sh.X_LS), s.get());
-        hb.child_links.push_back(l);
-        shapes.push_back(std::move(s));
+        for (auto& piece : BulletPieces(sh, 0.0005)) {
+          compound->addChildShape(Bt(X_BL[l] * sh.X_FS), piece.get());
+          hb.child_links.push_back(l);
+          shapes.push_back(std::move(piece));
+        }
       }
     }
     const Isometry3d X_WB = X_WH * hb.X_HB0;
-    hb.rb = AddBody(b == 0 ? 0.0 : mass, b == 0 ? Vector3d::Zero() : mf.principal,
-                    compound.get(), X_WB, kGroupHand, mask, b);
+    hb.rb = AddBody(b == 0 ? 0.0 : mass, b == 0 ? Vector3d::Zero() : mf.principal, compound.get(),
+                    X_WB, kGroupHand, mask, b);
     shapes.push_back(std::move(compound));
     if (b == 0)
       hb.rb->setCollisionFlags(hb.rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -324,7 +309,7 @@ void BulletScene::Impl::BuildHinges() {
     const auto [lower, upper] = JointRange(hand, j);
     h->setLimit(lower, upper, 0.9, 0.3, 1.0);
     hinge[j] = h.get();
-    // Collisions of the two bodies are decided by LinksCollide, not here.
+    // Collisions of the two bodies are decided by the self-collision pairs.
     world->addConstraint(h.get(), false);
     constraints.push_back(std::move(h));
   }
@@ -342,14 +327,17 @@ void BulletScene::Impl::SetupContactRules(const HandMaterials& m) {
     mu_table[l] = planner::FrictionCoefficient(m.link[l], m.table);
     for (const std::string& pad : m.pad[l])
       mu_pad_object[l].push_back(planner::FrictionCoefficient(pad, m.object));
-    for (int k = 0; k < nl; ++k) {
+    for (int k = 0; k < nl; ++k)
       mu_links[l][k] = planner::FrictionCoefficient(m.link[l], m.link[k]);
-      collide[l][k] = params.self_collision && LinksCollide(hand, l, k);
-    }
+  }
+  for (const auto& [a, b] : params.self_pairs) {
+    if (a < 0 || b < 0 || a >= nl || b >= nl || a == b)
+      throw std::invalid_argument("BulletScene: bad self-collision pair");
+    collide[a][b] = collide[b][a] = true;
   }
 }
 
-void BulletScene::Impl::ExcludePairsTouchingAtStart(double threshold) {
+void BulletScene::Impl::ExcludePairsPenetratingAtStart(double depth) {
   world->performDiscreteCollisionDetection();
   const int nm = dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
@@ -357,7 +345,7 @@ void BulletScene::Impl::ExcludePairsTouchingAtStart(double threshold) {
     if (man->getBody0()->getUserIndex() < 0 || man->getBody1()->getUserIndex() < 0) continue;
     for (int p = 0; p < man->getNumContacts(); ++p) {
       const btManifoldPoint& cp = man->getContactPoint(p);
-      if (cp.getDistance() >= threshold) continue;
+      if (cp.getDistance() >= -depth) continue;
       const int la = LinkOf(man->getBody0(), cp.m_index0);
       const int lb = LinkOf(man->getBody1(), cp.m_index1);
       if (la < 0 || lb < 0) continue;
@@ -408,8 +396,7 @@ void BulletScene::Impl::FixupContacts() {
         continue;
       }
       const Vector3d p_W = Eg(ia >= 0 ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB());
-      const int pad = PadAt(hand.link(link), LinkPose(link).inverse() * p_W, PadRegion{0.0});
-      cp.m_combinedFriction = pad >= 0 ? mu_pad_object[link][pad] : mu_object[link];
+      cp.m_combinedFriction = ObjectFriction(link, LinkPose(link).inverse() * p_W);
     }
   }
 }
@@ -434,7 +421,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   s.BuildObject();
   s.BuildHand(grasp);
   s.BuildHinges();
-  if (params.self_collision) s.ExcludePairsTouchingAtStart(5e-4);
+  if (!params.self_pairs.empty()) s.ExcludePairsPenetratingAtStart(1e-4);
   s.IgnoreNonCollidingBodies();
 }
 

@@ -24,8 +24,9 @@ namespace graspx::dynamics {
 
 constexpr double kGravity = 9.81;  ///< m/s^2
 
-/// Friction of every contact pair that involves the hand: a contact on a
-/// pad (tactile.h PadAt, rim 0) has the pad's material, elsewhere the link's.
+/// The surface materials of the contact pairs that involve the hand (names
+/// of planner/materials.h): a contact on a tactile pad (hands::OnSensorPatch)
+/// has the pad's material, elsewhere the link's.
 struct HandMaterials {
   std::vector<std::string> link;              ///< per link
   std::vector<std::vector<std::string>> pad;  ///< per link, per sensor
@@ -33,16 +34,9 @@ struct HandMaterials {
   std::string table = "wood";
 };
 
-/// The materials graspx uses today: planner::HandLinkMaterial of the link
-/// (rubber on links with tactile sensors, metal elsewhere), pads as their link.
-HandMaterials DefaultHandMaterials(const hands::HandModel& hand, const std::string& object_material);
-
-/// Whether two links of a hand collide with each other (GraspIt!'s rule):
-/// never a link with itself or with another link of the same finger chain
-/// (the links behind the same first joint out of the root), nor the root
-/// (palm) with the first link of a chain; every other pair does (finger
-/// against finger, palm against the other links).
-bool LinksCollide(const hands::HandModel& hand, int link_a, int link_b);
+/// The hand model's materials (hands::Link::material,
+/// hands::TactileSensor::material), as the kinematic simulator uses them.
+HandMaterials HandMaterialsOf(const hands::HandModel& hand, const std::string& object_material);
 
 /// The range (rad) a joint may move in: its URDF limits within the range
 /// its DOF's limits give it through the coupling (ratio * dof + offset), as
@@ -53,11 +47,12 @@ std::pair<double, double> JointRange(const hands::HandModel& hand, int joint);
 
 /// Numerical settings of the world.
 struct SceneParams {
-  double step = 1e-3;         ///< fixed step (s)
+  double step = 1e-3;          ///< fixed step (s)
   int solver_iterations = 20;  ///< sequential-impulse iterations
-  /// Hand links collide with each other by LinksCollide, except the pairs
-  /// that already touch (within 0.5 mm) at the preshape.
-  bool self_collision = true;
+  /// The hand link pairs that collide with each other (the kinematic
+  /// simulator's, planner::GraspSimulator::SelfCollisionPairs), except those
+  /// that already penetrate at the preshape; empty: none do.
+  std::vector<std::pair<int, int>> self_pairs;
 };
 
 /// The bodies a contact point is between.
@@ -72,9 +67,9 @@ struct ScenePoint {
   Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< point on A's surface (m)
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< point on B's surface (m)
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< unit normal from A into B
-  double distance = 0.0;      ///< m, < 0 when they penetrate
-  double normal_force = 0.0;  ///< N: the last step's normal impulse / step
-  double mu = 0.0;            ///< the pair's friction coefficient
+  double distance = 0.0;                           ///< m, < 0 when they penetrate
+  double normal_force = 0.0;                       ///< N: the last step's normal impulse / step
+  double mu = 0.0;                                 ///< the pair's friction coefficient
 };
 
 class BulletScene {

@@ -28,42 +28,13 @@ Eigen::Isometry3d Eg(const btTransform& T) {
 
 namespace {
 
-std::unique_ptr<btConvexShape> PrimitiveShape(const objects::Primitive& pr) {
-  const Eigen::Vector3d s = pr.size;
-  std::unique_ptr<btConvexShape> shape;
-  switch (pr.kind) {
-    case objects::PrimitiveKind::kBox:
-      shape = std::make_unique<btBoxShape>(btVector3(s.x() / 2, s.y() / 2, s.z() / 2));
-      shape->setMargin(std::min(0.002, 0.2 * s.minCoeff()));
-      break;
-    case objects::PrimitiveKind::kCylinder:
-      shape = std::make_unique<btCylinderShapeZ>(btVector3(s.x(), s.x(), s.z() / 2));
-      shape->setMargin(std::min(0.002, 0.2 * std::min(s.x(), s.z())));
-      break;
-    case objects::PrimitiveKind::kSphere:
-      shape = std::make_unique<btSphereShape>(s.x());
-      break;
-    case objects::PrimitiveKind::kCapsule:
-      shape = std::make_unique<btCapsuleShapeZ>(s.x(), s.z());
-      break;
-    case objects::PrimitiveKind::kCone: {
-      auto hull = std::make_unique<btConvexHullShape>();
-      constexpr int kN = 32;
-      for (int i = 0; i < kN; ++i) {
-        const double a = 2 * M_PI * i / kN;
-        for (int e = 0; e < 2; ++e) {
-          const double r = e == 0 ? s.x() : s.y();
-          const double z = e == 0 ? -s.z() / 2 : s.z() / 2;
-          hull->addPoint(btVector3(r * std::cos(a), r * std::sin(a), z), false);
-        }
-      }
-      hull->recalcLocalAabb();
-      hull->setMargin(0.0005);
-      shape = std::move(hull);
-      break;
-    }
-  }
-  return shape;
+/// The convex hull of `points` (in the child frame) with a 0.5 mm margin.
+std::unique_ptr<btConvexHullShape> HullShape(const std::vector<btVector3>& points) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (const auto& p : points) hull->addPoint(p, false);
+  hull->recalcLocalAabb();
+  hull->setMargin(0.0005);  // never Bullet's 4 cm default
+  return hull;
 }
 
 // The support points of Bullet's 42 sample directions of a piece's hull
@@ -87,11 +58,63 @@ std::unique_ptr<btConvexShape> ReducedHull(const std::vector<Eigen::Vector3d>& p
 
 }  // namespace
 
+std::vector<std::unique_ptr<btConvexShape>> BulletPieces(const geometry::Shape& shape,
+                                                         double max_margin) {
+  const Eigen::Vector3d s = shape.size;
+  std::vector<std::unique_ptr<btConvexShape>> pieces;
+  switch (shape.kind) {
+    case geometry::ShapeKind::kBox:
+      pieces.push_back(std::make_unique<btBoxShape>(btVector3(s.x() / 2, s.y() / 2, s.z() / 2)));
+      pieces.back()->setMargin(std::min(max_margin, 0.2 * s.minCoeff()));
+      break;
+    case geometry::ShapeKind::kCylinder:
+      pieces.push_back(std::make_unique<btCylinderShapeZ>(btVector3(s.x(), s.x(), s.z() / 2)));
+      pieces.back()->setMargin(std::min(max_margin, 0.2 * std::min(s.x(), s.z())));
+      break;
+    case geometry::ShapeKind::kSphere:
+      pieces.push_back(std::make_unique<btSphereShape>(s.x()));
+      break;
+    case geometry::ShapeKind::kCapsule:
+      pieces.push_back(std::make_unique<btCapsuleShapeZ>(s.x(), s.z()));
+      break;
+    case geometry::ShapeKind::kCone: {
+      constexpr int kN = 32;
+      std::vector<btVector3> points;
+      for (int i = 0; i < kN; ++i) {
+        const double a = 2 * M_PI * i / kN;
+        points.emplace_back(s.x() * std::cos(a), s.x() * std::sin(a), -s.z() / 2);
+        points.emplace_back(s.y() * std::cos(a), s.y() * std::sin(a), s.z() / 2);
+      }
+      pieces.push_back(HullShape(points));
+      break;
+    }
+    case geometry::ShapeKind::kTube: {
+      constexpr int kSectors = 48;
+      for (int i = 0; i < kSectors; ++i) {
+        std::vector<btVector3> points;
+        for (int e = 0; e < 2; ++e) {
+          const double a = 2 * M_PI * (i + e) / kSectors;
+          for (double r : {s.x(), s.y()}) {
+            for (double z : {-s.z() / 2, s.z() / 2})
+              points.emplace_back(r * std::cos(a), r * std::sin(a), z);
+          }
+        }
+        pieces.push_back(HullShape(points));
+      }
+      break;
+    }
+  }
+  return pieces;
+}
+
 std::vector<PlacedShape> ObjectShapes(const objects::Object& object,
                                       const Eigen::Isometry3d& X_BO) {
   std::vector<PlacedShape> shapes;
   if (!object.is_mesh()) {
-    for (const auto& pr : object.primitives()) shapes.push_back({PrimitiveShape(pr), X_BO * pr.X_OP});
+    for (const auto& pr : object.primitives()) {
+      for (auto& piece : BulletPieces(pr, 0.0005))
+        shapes.push_back({std::move(piece), X_BO * pr.X_FS});
+    }
     return shapes;
   }
   const Eigen::Vector3d ext = object.bbox_max() - object.bbox_min();
@@ -102,28 +125,6 @@ std::vector<PlacedShape> ObjectShapes(const objects::Object& object,
     shapes.push_back({ReducedHull(points_B), Eigen::Isometry3d::Identity()});
   }
   return shapes;
-}
-
-std::unique_ptr<btConvexShape> HandShape(const hands::Shape& sh) {
-  std::unique_ptr<btConvexShape> s;
-  const Eigen::Vector3d z = sh.size;
-  switch (sh.kind) {
-    case hands::Shape::kBox:
-      s = std::make_unique<btBoxShape>(btVector3(z.x() / 2, z.y() / 2, z.z() / 2));
-      s->setMargin(std::min(0.001, 0.2 * z.minCoeff()));
-      break;
-    case hands::Shape::kCylinder:
-      s = std::make_unique<btCylinderShapeZ>(btVector3(z.x(), z.x(), z.z() / 2));
-      s->setMargin(std::min(0.001, 0.2 * std::min(z.x(), z.z())));
-      break;
-    case hands::Shape::kSphere:
-      s = std::make_unique<btSphereShape>(z.x());
-      break;
-    case hands::Shape::kCapsule:
-      s = std::make_unique<btCapsuleShapeZ>(z.x(), z.z());
-      break;
-  }
-  return s;
 }
 
 }  // namespace graspx::dynamics

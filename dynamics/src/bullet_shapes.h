@@ -8,7 +8,7 @@
 #include <btBulletDynamicsCommon.h>
 #include <Eigen/Geometry>
 
-#include "graspx/hands/hand_model.h"
+#include "graspx/geometry/shape.h"
 #include "graspx/objects/object.h"
 
 namespace graspx::dynamics {
@@ -24,14 +24,18 @@ struct PlacedShape {
   Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
 };
 
-/// The object's convex pieces in its body frame B (X_BO: the object frame in
-/// B). Primitives as exact Bullet shapes (margins at most 2 mm, inside boxes
-/// and cylinders; never Bullet's 4 cm default), a frustum as the hull of two
-/// 32-gons; a mesh as the reduced hulls (btShapeHull, 42 directions) of
-/// ConvexPieces with DefaultCellSize cells.
-std::vector<PlacedShape> ObjectShapes(const objects::Object& object, const Eigen::Isometry3d& X_BO);
+/// Bullet convex pieces of a shape in its own frame S: one exact shape for
+/// the convex kinds (margins at most `max_margin`, m, inside boxes and
+/// cylinders; never Bullet's 4 cm default), a frustum as the hull of two
+/// 32-gons, and a tube as one hull per angular sector (48 sectors: the chord
+/// of a sector's inner arc lies 0.07 mm inside a 34 mm bore).
+std::vector<std::unique_ptr<btConvexShape>> BulletPieces(const geometry::Shape& shape,
+                                                         double max_margin);
 
-/// A hand collision shape in its own frame S (margins at most 1 mm).
-std::unique_ptr<btConvexShape> HandShape(const hands::Shape& shape);
+/// The object's convex pieces in its body frame B (X_BO: the object frame in
+/// B): its primitives' BulletPieces (margins at most 2 mm); a mesh as the
+/// reduced hulls (btShapeHull, 42 directions) of ConvexPieces with
+/// DefaultCellSize cells.
+std::vector<PlacedShape> ObjectShapes(const objects::Object& object, const Eigen::Isometry3d& X_BO);
 
 }  // namespace graspx::dynamics

@@ -70,11 +70,11 @@ ControllerParams ControllerParamsOf(const DynamicOptions& opt) {
   return p;
 }
 
-SceneParams SceneParamsOf(const DynamicOptions& opt) {
+SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptions& opt) {
   SceneParams p;
   p.step = opt.step;
   p.solver_iterations = opt.solver_iterations;
-  p.self_collision = opt.self_collision;
+  if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
   return p;
 }
 
@@ -96,7 +96,7 @@ struct Execution {
   std::vector<Isometry3d> X_WL;
   std::vector<ScenePoint> contacts;
   ControllerInput input;
-  ControllerOutput control;  // of the last controller step
+  ControllerOutput control;     // of the last controller step
   VectorXd tau;                 // explicit DOF torques of the step, without gravity
   std::vector<Damper> dampers;  // and its rate terms
   double t = 0.0;
@@ -111,8 +111,8 @@ struct Execution {
         grasp(g),
         opt(o),
         log(l),
-        scene(object, hand, g, X_OH_start, DefaultHandMaterials(hand, object.material()),
-              SceneParamsOf(o)),
+        scene(object, hand, g, X_OH_start, HandMaterialsOf(hand, object.material()),
+              SceneParamsOf(sim_, o)),
         controller(hand, g, ControlledFingers(hand, g), ControllerParamsOf(o)),
         breakaway(hand.num_dofs()),
         downstream(DownstreamLinks(hand)),
@@ -132,10 +132,14 @@ struct Execution {
         max_penetration = std::max(max_penetration, -p.distance);
     }
   }
-  bool Touching(PairKind kind) const {
+  bool Touching(PairKind kind, double threshold = kTouch) const {
     for (const ScenePoint& p : contacts)
-      if (p.kind == kind && p.distance < kTouch) return true;
+      if (p.kind == kind && p.distance < threshold) return true;
     return false;
+  }
+  /// The hand meets the table (within `threshold`, m).
+  bool OnTable(double threshold) const {
+    return Touching(PairKind::kHandTable, threshold) || scene.RootTouchesTable(threshold);
   }
   std::vector<HandContact> ObjectContacts() const {
     std::vector<HandContact> out;
@@ -166,8 +170,8 @@ struct Execution {
     input.pad_forces.resize(nf);
     for (int i = 0; i < nf; ++i) {
       const ControlledFinger& f = controller.fingers()[i];
-      const double raw = PadForce(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link],
-                                  on_object);
+      const double raw =
+          PadForce(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link], on_object);
       input.pad_forces(i) = pad_filters[i].Update(raw, opt.step);
     }
     const ControllerParams& cp = controller.params();
@@ -175,8 +179,8 @@ struct Execution {
       std::vector<Vector3d> centres(nf);
       for (int i = 0; i < nf; ++i) {
         const ControlledFinger& f = controller.fingers()[i];
-        centres[i] = PadPressureCentre(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link],
-                                       on_object);
+        centres[i] =
+            PadPressureCentre(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link], on_object);
       }
       input.levers = PadLevers(hand, controller.fingers(), breakaway, downstream, X_WL, &centres);
     } else {
@@ -216,8 +220,8 @@ struct Execution {
     r.dof_torques = tau;
     for (int d = 0; d < tau.size(); ++d)
       r.dof_torques(d) += dampers[d].gain * (dampers[d].rate - sd(d));
-    r.tactile = input.pad_forces.size() ? input.pad_forces
-                                        : VectorXd::Zero(controller.fingers().size());
+    r.tactile =
+        input.pad_forces.size() ? input.pad_forces : VectorXd::Zero(controller.fingers().size());
     log->rows.push_back(std::move(r));
   }
 };
@@ -225,15 +229,17 @@ struct Execution {
 enum class ApproachEnd { kTouched, kPassed, kTable };
 
 /// The wrist moves along +z_P at approach_speed until a hand link touches
-/// the object, the hand meets the table, or the travel reaches `limit`.
+/// the object, the hand meets the table, or the travel reaches `limit`. As
+/// the kinematic approach: "touches" is within the kinematic simulator's
+/// contact tolerance, and the object is looked at before the table.
 ApproachEnd Approach(Execution& ex, const Isometry3d& X_WH0, double limit, double* travel) {
   const Vector3d z_P = (X_WH0 * ex.hand.X_HP()).linear().col(2);
   const double ds = ex.opt.approach_speed * ex.opt.step;
+  const double tol = ex.sim.options().contact_tolerance;
   for (;;) {
     ex.Sense();
-    if (ex.Touching(PairKind::kHandTable) || ex.scene.RootTouchesTable(kTouch))
-      return ApproachEnd::kTable;
-    if (ex.Touching(PairKind::kHandObject)) return ApproachEnd::kTouched;
+    if (ex.Touching(PairKind::kHandObject, tol)) return ApproachEnd::kTouched;
+    if (ex.OnTable(tol)) return ApproachEnd::kTable;
     if (*travel >= limit) return ApproachEnd::kPassed;
     *travel = std::min(limit, *travel + ds);
     ex.Hold();
@@ -250,7 +256,7 @@ bool Retract(Execution& ex, const Isometry3d& X_WH0, double retract, double* tra
   const double target = *travel - retract;
   while (*travel > target) {
     ex.Sense();
-    if (ex.Touching(PairKind::kHandTable) || ex.scene.RootTouchesTable(kTouch)) return false;
+    if (ex.OnTable(ex.sim.options().contact_tolerance)) return false;
     *travel = std::max(target, *travel - ex.opt.approach_speed * ex.opt.step);
     ex.Hold();
     Isometry3d X = X_WH0;
@@ -264,7 +270,8 @@ bool Retract(Execution& ex, const Isometry3d& X_WH0, double retract, double* tra
 /// wrist fixed.
 void Close(Execution& ex, double t_close0) {
   const Isometry3d X_WH = ex.scene.wrist_pose();
-  const int n = static_cast<int>(std::lround((ex.opt.close_time + ex.opt.settle_time) / ex.opt.step));
+  const int n =
+      static_cast<int>(std::lround((ex.opt.close_time + ex.opt.settle_time) / ex.opt.step));
   for (int k = 0; k < n; ++k) {
     ex.Sense();
     ex.ControlStep(ex.t - t_close0);
@@ -323,7 +330,8 @@ bool Lift(Execution& ex, double t_close0) {
     ex.Sense();
     ex.ControlStep(ex.t - t_close0);
     Isometry3d X = X_WH0;
-    X.translation().z() += o.lift_height * std::min(1.0, static_cast<double>(k) / std::max(1, n_up));
+    X.translation().z() +=
+        o.lift_height * std::min(1.0, static_cast<double>(k) / std::max(1, n_up));
     ex.Advance(X, 2);
   }
   ex.Sense();
@@ -356,8 +364,8 @@ bool InitialCollision(Execution& ex) {
 }  // namespace
 
 DynamicOutcome ExecuteGrasp(const planner::GraspSimulator& sim, const hands::GraspType& grasp,
-                            const Isometry3d& X_OH_start, double retract,
-                            const DynamicOptions& opt, GraspLog* log) {
+                            const Isometry3d& X_OH_start, double retract, const DynamicOptions& opt,
+                            GraspLog* log) {
   const auto wall0 = std::chrono::steady_clock::now();
   const hands::HandModel& hand = sim.hand();
   CheckInputs(hand, grasp, X_OH_start, retract, opt);
@@ -387,8 +395,8 @@ DynamicOutcome ExecuteGrasp(const planner::GraspSimulator& sim, const hands::Gra
   }
   const Vector3d p_W_com_start = ex.scene.ObjectCom();
   double travel = 0.0;
-  const ApproachEnd end = Approach(ex, X_OH_start, sim.ApproachTravelLimit(grasp, X_OH_start),
-                                   &travel);
+  const ApproachEnd end =
+      Approach(ex, X_OH_start, sim.ApproachTravelLimit(grasp, X_OH_start), &travel);
   bool table = end == ApproachEnd::kTable;
   if (end == ApproachEnd::kTouched && grasp.kind == hands::GraspType::Kind::kPrecision &&
       retract > 0)

@@ -21,7 +21,8 @@ std::vector<ControlledFinger> ControlledFingers(const hands::HandModel& hand,
       for (int j = hand.link(l).parent_joint; j >= 0;
            j = hand.link(hand.joint(j).parent_link).parent_joint) {
         const int d = hand.dof_of_joint(j);
-        if (grasp.closing_speed(d) > 0 && std::find(f.dofs.begin(), f.dofs.end(), d) == f.dofs.end())
+        if (grasp.closing_speed(d) > 0 &&
+            std::find(f.dofs.begin(), f.dofs.end(), d) == f.dofs.end())
           f.dofs.push_back(d);
       }
       std::sort(f.dofs.begin(), f.dofs.end());
@@ -51,8 +52,7 @@ std::vector<ControlledFinger> ControlledFingers(const hands::HandModel& hand,
 
 Eigen::VectorXd ControllerOutput::TotalTorques(const Eigen::VectorXd& dof_rates) const {
   Eigen::VectorXd tau = dof_torques;
-  for (int d = 0; d < tau.size(); ++d)
-    tau(d) += dampers[d].gain * (dampers[d].rate - dof_rates(d));
+  for (int d = 0; d < tau.size(); ++d) tau(d) += dampers[d].gain * (dampers[d].rate - dof_rates(d));
   return tau;
 }
 
@@ -111,8 +111,7 @@ void GraspController::DetectContacts(const ControllerInput& in, double dt) {
     if (st.t_contact >= 0 || in.t <= 0.02) continue;
     double nominal = 0.0;
     for (int d : fingers_[i].dofs) nominal += grasp_.closing_speed(d);
-    const bool decel =
-        st.peak_rate > 0.3 * nominal && st.accel < -params_.contact_deceleration;
+    const bool decel = st.peak_rate > 0.3 * nominal && st.accel < -params_.contact_deceleration;
     st.stall_time = rate < 0.1 * nominal ? st.stall_time + dt : 0.0;
     bool at_limit = true;
     for (int d : fingers_[i].dofs) at_limit = at_limit && in.dofs(d) > hand_.dof(d).upper - 0.01;
@@ -219,7 +218,8 @@ ControllerOutput GraspController::Update(const ControllerInput& in, double dt) {
     // w kv (v_close - rate) + (1 - w) kd (0 - rate) as one damper.
     Damper& damper = out.dampers[d];
     damper.gain = w_vel(d) * params_.kv + (1 - w_vel(d)) * kd;
-    if (damper.gain > 0) damper.rate = w_vel(d) * params_.kv * grasp_.closing_speed(d) / damper.gain;
+    if (damper.gain > 0)
+      damper.rate = w_vel(d) * params_.kv * grasp_.closing_speed(d) / damper.gain;
   }
   return out;
 }

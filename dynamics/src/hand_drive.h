@@ -22,8 +22,8 @@ MovingParts MovingPartsOf(const hands::HandModel& hand, const hands::GraspType& 
 
 /// Breakaway state of the DOFs (one-way, as on the real hand).
 struct BreakawayState {
-  std::vector<bool> broken;   ///< per DOF: the proximal joint is held
-  std::vector<double> hold;   ///< per DOF: the proximal joint angle held (rad)
+  std::vector<bool> broken;  ///< per DOF: the proximal joint is held
+  std::vector<double> hold;  ///< per DOF: the proximal joint angle held (rad)
   explicit BreakawayState(int num_dofs = 0) : broken(num_dofs, false), hold(num_dofs, 0.0) {}
 };
 

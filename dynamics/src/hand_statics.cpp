@@ -4,7 +4,8 @@
 namespace graspx::dynamics {
 
 std::vector<std::vector<bool>> DownstreamLinks(const hands::HandModel& hand) {
-  std::vector<std::vector<bool>> down(hand.num_joints(), std::vector<bool>(hand.num_links(), false));
+  std::vector<std::vector<bool>> down(hand.num_joints(),
+                                      std::vector<bool>(hand.num_links(), false));
   for (int l = 0; l < hand.num_links(); ++l) {
     for (int j = hand.link(l).parent_joint; j >= 0;
          j = hand.link(hand.joint(j).parent_link).parent_joint)

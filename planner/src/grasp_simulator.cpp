@@ -59,6 +59,12 @@ const SimulationOptions& GraspSimulator::options() const { return data_->options
 const Vector3d& GraspSimulator::approach_centre() const { return data_->centre; }
 double GraspSimulator::LinkFriction(int link) const { return data_->link_mu.at(link); }
 
+std::vector<std::pair<int, int>> GraspSimulator::SelfCollisionPairs() const {
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& p : data_->self_pairs) pairs.emplace_back(p.a, p.b);
+  return pairs;
+}
+
 double GraspSimulator::HandObjectDistance(const Isometry3d& X_OH, const VectorXd& joints) const {
   const auto X_OL = data_->LinkPoses(X_OH, joints);
   int queries = 0;

@@ -38,20 +38,22 @@ struct DynamicOptions {
   /// The control law: the seed's pure P law or graspx's (the default; its
   /// additions below, see ControllerParams and docs/dynamics.md).
   ControlLaw controller = ControlLaw::kGraspx;
-  double ramp_time = 1.0;      ///< desired grasp force ramp after the first contact (s)
-  double desired_force = 5.0;  ///< final desired grasp force f2_des (N), > 0
-  double kp = 2.0;             ///< gain of D = diag(0, kp, 5 kp, kp) (N/N and N/rad)
-  bool feed_forward = true;    ///< graspx law: f2 = f2_des + kp e2 + ...
-  double ki = 10.0;            ///< graspx law: integral gain on the grasp-force error (1/s)
-  double integral_limit = 2.0;  ///< graspx law: |ki * integral| <= this * desired_force
-  double kd = 0.004;           ///< graspx law: joint damping in the grasp phase (N m s/rad)
-  bool side_estimate = true;   ///< graspx law: f2_act from the sensing side
-  bool centre_of_pressure = true;  ///< graspx law: levers at the pads' centres of pressure
-  double kv = 0.05;            ///< velocity-controller gain before contact (N m s/rad)
-  double fade_time = 0.05;     ///< velocity controller switched off over this time (s)
-  double contact_deceleration = 15.0;   ///< encoder contact detection threshold (rad/s^2)
+  double ramp_time = 1.0;              ///< desired grasp force ramp after the first contact (s)
+  double desired_force = 5.0;          ///< final desired grasp force f2_des (N), > 0
+  double kp = 2.0;                     ///< gain of D = diag(0, kp, 5 kp, kp) (N/N and N/rad)
+  bool feed_forward = true;            ///< graspx law: f2 = f2_des + kp e2 + ...
+  double ki = 10.0;                    ///< graspx law: integral gain on the grasp-force error (1/s)
+  double integral_limit = 2.0;         ///< graspx law: |ki * integral| <= this * desired_force
+  double kd = 0.004;                   ///< graspx law: joint damping in the grasp phase (N m s/rad)
+  bool side_estimate = true;           ///< graspx law: f2_act from the sensing side
+  bool centre_of_pressure = true;      ///< graspx law: levers at the pads' centres of pressure
+  double kv = 0.05;                    ///< velocity-controller gain before contact (N m s/rad)
+  double fade_time = 0.05;             ///< velocity controller switched off over this time (s)
+  double contact_deceleration = 15.0;  ///< encoder contact detection threshold (rad/s^2)
   double tactile_time_constant = 0.01;  ///< first-order low-pass of the tactile sensors (s)
-  bool self_collision = true;  ///< hand links collide with each other (GraspIt!'s rule)
+  /// Hand links collide with each other: the kinematic simulator's pairs
+  /// (GraspSimulator::SelfCollisionPairs, GraspIt!'s rule).
+  bool self_collision = true;
   bool lift_test = false;      ///< raise the hand by lift_height after the settle time
   double lift_height = 0.05;   ///< m
   double lift_speed = 0.1;     ///< m/s
@@ -81,8 +83,8 @@ struct DynamicOutcome {
   Eigen::VectorXd dofs;    ///< DOF values at the judgement (rad)
   /// Hand base pose at the judgement in the object's current frame.
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
-  double approach_travel = 0.0;      ///< wrist travel along +z_P until contact, less the retract (m)
-  double final_grasp_force = 0.0;    ///< filtered controlled grasp force f2_act (N)
+  double approach_travel = 0.0;    ///< wrist travel along +z_P until contact, less the retract (m)
+  double final_grasp_force = 0.0;  ///< filtered controlled grasp force f2_act (N)
   double object_displacement = 0.0;  ///< |COM displacement| start -> judgement (m)
   double max_penetration = 0.0;      ///< deepest object contact (table or hand) seen (m, >= 0)
   /// Hand-table contact (within 0.5 mm) at the judgement: a finger stopped

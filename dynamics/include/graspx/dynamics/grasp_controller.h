@@ -66,10 +66,10 @@ struct ControllerParams {
   double fade_time = 0.05;     ///< the velocity controller fades out over this time (s), > 0
   double contact_deceleration = 15.0;  ///< encoder contact detection threshold (rad/s^2), > 0
   // graspx additions.
-  bool feed_forward = true;      ///< f2 = f2_des + kp e2 (+ integral): the P law's offset removed
-  double ki = 10.0;              ///< integral gain on e2 from the first contact (1/s), >= 0
-  double integral_limit = 2.0;   ///< |ki * integral| <= integral_limit * desired_force, >= 0
-  double kd = 0.004;             ///< joint damping in the grasp phase (N m s/rad), >= 0
+  bool feed_forward = true;     ///< f2 = f2_des + kp e2 (+ integral): the P law's offset removed
+  double ki = 10.0;             ///< integral gain on e2 from the first contact (1/s), >= 0
+  double integral_limit = 2.0;  ///< |ki * integral| <= integral_limit * desired_force, >= 0
+  double kd = 0.004;            ///< joint damping in the grasp phase (N m s/rad), >= 0
   /// f2_act from the sensing side: where only the thumb's pad or only the
   /// other fingers' pads read a force, the thumb balances the others'
   /// unsensed contacts and f2_act is that side's sum (the seed's sum / 2
@@ -82,10 +82,10 @@ struct ControllerParams {
 
 /// What the controller reads in one step.
 struct ControllerInput {
-  double t = 0.0;             ///< time since the closing started (s)
-  Eigen::VectorXd dofs;       ///< DOF values s (rad)
-  Eigen::VectorXd dof_rates;  ///< DOF rates (rad/s)
-  Eigen::VectorXd pad_forces; ///< filtered normal force of every finger's pad (N)
+  double t = 0.0;              ///< time since the closing started (s)
+  Eigen::VectorXd dofs;        ///< DOF values s (rad)
+  Eigen::VectorXd dof_rates;   ///< DOF rates (rad/s)
+  Eigen::VectorXd pad_forces;  ///< filtered normal force of every finger's pad (N)
   /// fingers x DOFs: the rate of each pad along its normal per DOF rate
   /// (m/rad); a finger force F needs the DOF torque lever * F.
   Eigen::MatrixXd levers;
@@ -110,10 +110,10 @@ struct ControllerOutput {
   /// The rate terms per DOF: the velocity controller kv (v_close - rate)
   /// faded out after contact, and the graspx law's damping -kd rate.
   std::vector<Damper> dampers;
-  Eigen::VectorXd finger_forces;  ///< F per finger (N), 0 before the first contact
+  Eigen::VectorXd finger_forces;        ///< F per finger (N), 0 before the first contact
   double x2 = 0.0, x3 = 0.0, x4 = 0.0;  ///< controller variables (rad)
-  double f2_act = 0.0;  ///< measured grasp force [0 1 0 0] T^-T F_act (N)
-  double f2_des = 0.0;  ///< its reference (N), 0 before the first contact
+  double f2_act = 0.0;                  ///< measured grasp force [0 1 0 0] T^-T F_act (N)
+  double f2_des = 0.0;                  ///< its reference (N), 0 before the first contact
   /// The whole command dof_torques + sum of gain (rate - dof_rates) (N m),
   /// as an explicit torque would be.
   Eigen::VectorXd TotalTorques(const Eigen::VectorXd& dof_rates) const;

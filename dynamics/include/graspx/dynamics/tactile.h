@@ -19,19 +19,20 @@ namespace graspx::dynamics {
 
 /// One contact point between a hand link and the object.
 struct HandContact {
-  int link = -1;                                ///< hand link index
+  int link = -1;                                  ///< hand link index
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< contact point (m, W)
-  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< unit normal from the link into the object (W)
-  double normal_force = 0.0;                    ///< N, >= 0
+  Eigen::Vector3d n_W =
+      Eigen::Vector3d::UnitZ();  ///< unit normal from the link into the object (W)
+  double normal_force = 0.0;     ///< N, >= 0
 };
 
 /// The region around a pad that senses a contact. A pad on a rounded link
 /// also feels a contact just past its edge: without a rim a contact at the
 /// Barrett fingertip read 0 N and the force loop ran away.
 struct PadRegion {
-  double rim = 0.01;            ///< m added to each half extent of the patch
-  double depth = 0.012;         ///< m: |z_S| of a sensed point below this
-  double min_alignment = 0.3;   ///< |n . z_S| of a sensed contact above this
+  double rim = 0.01;           ///< m added to each half extent of the patch
+  double depth = 0.012;        ///< m: |z_S| of a sensed point below this
+  double min_alignment = 0.3;  ///< |n . z_S| of a sensed contact above this
 };
 
 /// Whether a contact at p_S with unit normal n_S (both in the sensor frame S)

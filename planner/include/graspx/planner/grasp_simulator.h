@@ -27,6 +27,7 @@
 /// body touches it. See docs/planner.md.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -151,6 +152,12 @@ class GraspSimulator {
   /// execution uses the same limit.
   double ApproachTravelLimit(const hands::GraspType& grasp_type,
                              const Eigen::Isometry3d& X_OH_start) const;
+
+  /// The link pairs (a < b) checked for self-collision while closing:
+  /// GraspIt!'s rule (not the same chain, not the palm and a chain's first
+  /// link, not overlapping with all joints at zero). The dynamic execution
+  /// makes the same pairs collide.
+  std::vector<std::pair<int, int>> SelfCollisionPairs() const;
 
   /// Friction coefficient between the object and hand link `link`'s own
   /// material (contacts on a tactile pad have the pad's).
