@@ -1,6 +1,6 @@
-// Dynamic grasp execution benchmarks (one thread): a 5 s Barrett grasp of a
-// primitive object (target: >= 20x faster than real time, <= 0.25 s) and of
-// the concave YCB mug (target: >= 5x, <= 1 s). Each iteration simulates
+// Dynamic grasp execution benchmarks (one thread): a 5 s Barrett wrap of the
+// rice box (target: >= 60x faster than real time), of the concave YCB mug,
+// and a Robonaut thumb wrap of the YCB mug (target: >= 15x). Each iteration simulates
 // exactly 5 s: approach + closing + settle, with close_time chosen so that
 // the total is 5 s. Counters: sim_time, realtime_factor (sim s / wall s).
 #include <chrono>
@@ -20,9 +20,10 @@ using namespace graspx;
 volatile double g_sink = 0.0;
 
 void RunGrasp(benchmark::State& state, const objects::Object& object, double theta, double phi,
-              double psi) {
-  const auto& hand = hands::BuiltinHand("barrett");
-  const auto& grasp = hand.FindGraspType("wrap");
+              double psi, const std::string& hand_name = "barrett",
+              const std::string& grasp_name = "wrap") {
+  const auto& hand = hands::BuiltinHand(hand_name);
+  const auto& grasp = hand.FindGraspType(grasp_name);
   const planner::GraspSimulator sim(object, hand);
   planner::Approach a;
   a.theta = theta;
@@ -33,14 +34,14 @@ void RunGrasp(benchmark::State& state, const objects::Object& object, double the
   dynamics::DynamicOptions opt;
   opt.close_time = 0.0;
   opt.settle_time = 0.0;
-  const double approach = dynamics::ExecuteGrasp(object, hand, grasp, X, 0.0, opt).sim_time;
+  const double approach = dynamics::ExecuteGrasp(sim, grasp, X, 0.0, opt).sim_time;
   opt.close_time = 5.0 - approach - 0.5;
   opt.settle_time = 0.5;
   double sim_total = 0.0, wall_total = 0.0;
   int status = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const dynamics::DynamicOutcome out = dynamics::ExecuteGrasp(object, hand, grasp, X, 0.0, opt);
+    const dynamics::DynamicOutcome out = dynamics::ExecuteGrasp(sim, grasp, X, 0.0, opt);
     wall_total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sim_total += out.sim_time;
     status = static_cast<int>(out.status);
@@ -63,6 +64,13 @@ void BM_BarrettWrapYcbMug5s(benchmark::State& state) {
   RunGrasp(state, mug, M_PI / 4, 0.0, 0.0);
 }
 BENCHMARK(BM_BarrettWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+void BM_RobonautThumbWrapYcbMug5s(benchmark::State& state) {
+  static const objects::Object mug =
+      objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
+  RunGrasp(state, mug, M_PI / 2, 0.0, 0.0, "robonaut", "thumb_wrap");
+}
+BENCHMARK(BM_RobonautThumbWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 

@@ -62,6 +62,7 @@ struct BuildOptions {
   bool json = false;
   bool quiet = false;
   bool dynamic = false;
+  std::string controller = "graspx";
 };
 
 /// One object x hand x grasp type to sweep.
@@ -341,7 +342,8 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
              {"kind", hands::KindName(grasp.kind)}};
     if (opt.dynamic) {
       const dynamics::DynamicOptions d;
-      parameters["dynamic"] = {{"step", d.step},
+      parameters["dynamic"] = {{"controller", opt.controller},
+                               {"step", d.step},
                                {"approach_speed", d.approach_speed},
                                {"close_time", d.close_time},
                                {"settle_time", d.settle_time},
@@ -405,10 +407,11 @@ void RunJob(database::ExperienceDb& db, const objects::Object& object, const han
             const Eigen::Isometry3d X_OH_start = sim.PregraspPose(grasp, todo[i]);
             dynamics::DynamicOptions dopt;
             dopt.cone_edges = opt.cone_edges;
+            dopt.controller = dynamics::ParseControlLaw(opt.controller);
             const bool precision = grasp.kind == hands::GraspType::Kind::kPrecision;
             dopt.metrics = precision ? so.precision_metrics : so.power_metrics;
             const dynamics::DynamicOutcome dyn =
-                dynamics::ExecuteGrasp(object, hand, grasp, X_OH_start, todo[i].retract, dopt);
+                dynamics::ExecuteGrasp(sim, grasp, X_OH_start, todo[i].retract, dopt);
             const double s =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
             records[i - begin] = ToRecord(dynamics::ToGraspOutcome(dyn, X_OH_start, dopt.metrics),
@@ -472,7 +475,14 @@ Runner SetupBuild(CLI::App& app) {
   app.add_flag("--dynamic", opt->dynamic,
                "execute every grasp dynamically (Bullet + tactile controller); rows get mode "
                "'dynamic' beside the kinematic ones");
+  app.add_option("--controller", opt->controller,
+                 "with --dynamic: control law, graspx (default: the seed's law with graspx's "
+                 "documented additions) or seed (the seed's pure P law)");
   return [opt]() {
+    if (opt->controller != "seed" && opt->controller != "graspx")
+      throw std::invalid_argument("--controller '" + opt->controller + "': must be seed or graspx");
+    if (opt->controller != "graspx" && !opt->dynamic)
+      throw std::invalid_argument("--controller needs --dynamic");
     if (opt->threads < 0 || opt->threads > 1024)
       throw std::invalid_argument("--threads must be in 0..1024");
     if (opt->batch < 1 || opt->batch > 100000)

@@ -55,6 +55,7 @@ struct RobustnessArgs {
   std::string svg;
   bool no_store = false;
   bool dynamic = false;
+  std::string controller = "graspx";
   bool lift = false;
   bool details = false;
   bool json = false;
@@ -267,6 +268,9 @@ Runner SetupRobustness(CLI::App& app) {
                "(success: force closure after the settle time)");
   app.add_flag("--lift", opt->lift,
                "with --dynamic: success also needs the object to rise with the lifted hand");
+  app.add_option("--controller", opt->controller,
+                 "with --dynamic: control law, graspx (default: the seed's law with graspx's "
+                 "documented additions) or seed (the seed's pure P law)");
   app.add_flag("--no-store", opt->no_store,
                "do not store each tested grasp's success rate in the database's robustness column");
   app.add_flag("--details", opt->details,
@@ -298,6 +302,10 @@ Runner SetupRobustness(CLI::App& app) {
                                   ": must be in (0, --max-rotation] rad");
     }
     if (opt->lift && !opt->dynamic) throw std::invalid_argument("--lift needs --dynamic");
+    if (opt->controller != "seed" && opt->controller != "graspx")
+      throw std::invalid_argument("--controller '" + opt->controller + "': must be seed or graspx");
+    if (opt->controller != "graspx" && !opt->dynamic)
+      throw std::invalid_argument("--controller needs --dynamic");
     for (const auto& [flag, path] :
          {std::pair<std::string, std::string>{"--csv", opt->csv}, {"--svg", opt->svg}}) {
       if (path.empty()) continue;
@@ -397,6 +405,7 @@ Runner SetupRobustness(CLI::App& app) {
       dopt.cone_edges = so.cone_edges;
       dopt.metrics = planner::Metrics::kEpsilon;  // closure only
       dopt.lift_test = opt->lift;
+      dopt.controller = dynamics::ParseControlLaw(opt->controller);
       const bool lift = opt->lift;
       execute = [&executed, &hand, &grasp, &tested, dopt, lift](
                     int g, const Eigen::Isometry3d& X_OH_start) {

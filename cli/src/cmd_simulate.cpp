@@ -33,6 +33,7 @@ struct SimulateOptions {
   int cone_edges = 8;
   bool json = false;
   bool dynamic = false;
+  std::string controller = "graspx";
   std::string log_path;
   bool lift = false;
   double force = 5.0;
@@ -62,10 +63,17 @@ Runner SetupSimulate(CLI::App& app) {
       "with --dynamic: write the controller log (t, grasp_force, x2..x4, joints) as CSV");
   app.add_flag("--lift", opt->lift, "with --dynamic: lift test (raise the hand 5 cm)");
   app.add_option("--force", opt->force, "with --dynamic: desired grasp force (N), default 5");
+  app.add_option("--controller", opt->controller,
+                 "with --dynamic: control law, graspx (default: the seed's law with graspx's "
+                 "documented additions) or seed (the seed's pure P law)");
   return [opt]() {
     if (!opt->log_path.empty() && !opt->dynamic)
       throw std::invalid_argument("--log needs --dynamic");
     if (opt->lift && !opt->dynamic) throw std::invalid_argument("--lift needs --dynamic");
+    if (opt->controller != "seed" && opt->controller != "graspx")
+      throw std::invalid_argument("--controller '" + opt->controller + "': must be seed or graspx");
+    if (opt->controller != "graspx" && !opt->dynamic)
+      throw std::invalid_argument("--controller needs --dynamic");
     if (!(opt->force > 0) || !(opt->force <= 1000))
       throw std::invalid_argument("--force must be in (0, 1000] N");
     const std::vector<double> a = ParseNumbers("--approach", opt->approach, 3, true);
@@ -100,6 +108,7 @@ Runner SetupSimulate(CLI::App& app) {
     dopt.cone_edges = opt->cone_edges;
     dopt.lift_test = opt->lift;
     dopt.desired_force = opt->force;
+    dopt.controller = dynamics::ParseControlLaw(opt->controller);
     if (opt->dynamic) {
       const Eigen::Isometry3d X_OH_start = sim.PregraspPose(grasp, approach);
       dynamics::GraspLog log;

@@ -13,6 +13,7 @@ namespace {
 
 using nlohmann::json;
 
+// A side wrap of the rice box (approach (pi/2, 10 * 2 pi / 17, 0)).
 const char* kWrap =
     "simulate --object rice_box --hand barrett --grasp wrap --approach 1.5707963,3.69599135716446,0 --dynamic";
 
@@ -83,6 +84,24 @@ TEST(DynamicsCli, SimulateDynamicHumanReadableAndBadInput) {
   bad = RunGraspx(std::string(kWrap) + " --log /nonexistent-dir/log.csv");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("/nonexistent-dir/log.csv"), std::string::npos);
+}
+
+TEST(DynamicsCli, ControllerSeedIsThePurePLaw) {
+  // The seed's pure P law settles with a steady force error (kp e2 = f2);
+  // graspx's feed-forward and integral reach the 5 N target.
+  const RunResult seed = RunGraspx(std::string(kWrap) + " --controller seed --json");
+  ASSERT_EQ(seed.exit_code, 0) << seed.err;
+  const double f_seed = json::parse(seed.out)["final_grasp_force"].get<double>();
+  EXPECT_GT(f_seed, 2.0);
+  EXPECT_LT(f_seed, 4.5);
+  RunResult bad = RunGraspx(std::string(kWrap) + " --controller pid");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--controller 'pid'"), std::string::npos);
+  bad = RunGraspx(
+      "simulate --object rice_box --hand barrett --grasp wrap --approach 1.57,0,0 "
+      "--controller seed");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--controller needs --dynamic"), std::string::npos);
 }
 
 TEST(DynamicsCli, BuildDynamicStoresDynamicRowsBesideKinematicOnes) {
