@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graspx/geometry/contact_region.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
 
@@ -204,6 +205,8 @@ double SimModel::PairDistance(const LinkPair& pair, const std::vector<Isometry3d
 }
 
 Vector3d SimModel::OutwardNormal(const LinkDistance& d) const {
+  Vector3d sep = d.p_O_link - d.p_O_object;
+  sep = d.distance > 0 && sep.norm() > 0 ? Vector3d(sep.normalized()) : Vector3d::Zero();
   Vector3d n_out = Vector3d::Zero();
   bool ok = false;
   if (object.is_mesh()) {
@@ -212,16 +215,20 @@ Vector3d SimModel::OutwardNormal(const LinkDistance& d) const {
       ok = n_out.norm() > 0;
     }
   } else if (d.part >= 0 && d.part < static_cast<int>(object.primitives().size())) {
-    Vector3d sep = d.p_O_link - d.p_O_object;
-    sep = sep.norm() > 0 ? Vector3d(sep.normalized()) : Vector3d::Zero();
     ok = geometry::OutwardNormal(object.primitives()[d.part], d.p_O_object, sep, &n_out);
   }
   if (!ok) {
     // No analytic normal: the direction between the nearest points.
     n_out = d.p_O_link - d.p_O_object;
     if (n_out.norm() == 0) n_out = d.p_O_object - centre;
-    n_out.normalize();
+    return n_out.normalized();
   }
+  // On an edge, a rim or a mesh edge (the separating direction lies between
+  // the normals of the faces that meet there, more than the angle tolerance
+  // from the chosen one) the normal is the separating direction, as GraspIt!
+  // has it (n = normalise(p_link - p_object)): one face's normal would jump
+  // between the faces under a perturbation of 1e-16 m.
+  if (sep.norm() > 0 && n_out.dot(sep) < std::cos(geometry::kContactAngleTolerance)) n_out = sep;
   return n_out;
 }
 

@@ -155,9 +155,13 @@ TEST_F(BarrettSimulation, ContactsOnTheSurfaceAndNoPenetration) {
       EXPECT_LT(SurfaceDistance(box, c.contact.p_OC), 1e-6 + tol);
       EXPECT_NEAR(c.contact.n_OC.norm(), 1.0, 1e-9);
       EXPECT_LT(c.gap, tol);
-      // The inward normal is a face normal of the box pointing inside: a
-      // step along it from the contact lands inside or on the box.
-      EXPECT_NEAR(c.contact.n_OC.cwiseAbs().maxCoeff(), 1.0, 1e-9);
+      // The inward normal is a face normal of the box, or on an edge the
+      // separating direction (GraspIt!'s rule); either points inside: a step
+      // along it from the contact lands inside or on the box.
+      const Vector3d p_B = box.X_FS.inverse() * c.contact.p_OC;
+      int on_faces = 0;
+      for (int i = 0; i < 3; ++i) on_faces += std::abs(std::abs(p_B[i]) - 0.5 * box.size[i]) < 1e-6;
+      if (on_faces < 2) EXPECT_NEAR(c.contact.n_OC.cwiseAbs().maxCoeff(), 1.0, 1e-9);
       const Vector3d inner = box.X_FS.inverse() * (c.contact.p_OC + 1e-3 * c.contact.n_OC);
       EXPECT_TRUE(((0.5 * box.size).array() - inner.array().abs() > -1e-9).all());
       EXPECT_GT(c.contact.mu, 0.0);
@@ -252,6 +256,132 @@ TEST_F(BarrettSimulation, ResultsAreIdenticalAcrossThreads) {
     EXPECT_EQ(serial[i].quality.volume_l1, parallel[i].quality.volume_l1);
     EXPECT_EQ(serial[i].contacts.size(), parallel[i].contacts.size());
     EXPECT_TRUE(serial[i].X_OH.isApprox(parallel[i].X_OH, 0.0));
+  }
+}
+
+// GraspIt!'s autoGrasp rule: a closing link stops at any body. A finger that
+// meets the table while closing stops there, the others close on the object,
+// and the grasp is rated on the object contacts (not discarded).
+TEST_F(BarrettSimulation, AFingerStopsOnTheTableWhileTheOthersClose) {
+  const objects::Object low = MakeObject(
+      {geometry::Box(0.07, 0.14, 0.06, Isometry3d(Eigen::Translation3d(0, 0, 0.03)))}, "low",
+      "cardboard");
+  const GraspSimulator sim(low, barrett);
+  const double tol = sim.options().contact_tolerance;
+  int on_table = 0;
+  for (const Approach& a : ApproachGrid::Parse("9x8x6", false).All()) {
+    const GraspOutcome out = sim.Simulate("wrap", a);
+    // Meeting the table while approaching stays table_collision (and from
+    // below the table, unreachable); those never close.
+    if (!out.table_contact || out.status == GraspStatus::kTableCollision ||
+        out.status == GraspStatus::kUnreachable)
+      continue;
+    ++on_table;
+    EXPECT_TRUE(out.status == GraspStatus::kForceClosure ||
+                out.status == GraspStatus::kNoForceClosure)
+        << StatusName(out.status);
+    EXPECT_FALSE(out.contacts.empty());  // the object contacts are rated
+    const double lowest = sim.HandLowestPoint(out.X_OH, out.joints);
+    EXPECT_GT(lowest, 0.0);  // resting on the table, not in it
+    EXPECT_LT(lowest, tol);
+  }
+  EXPECT_GT(on_table, 0);
+}
+
+// A flat palm on a flat face gives the corners of the contact region: the
+// overlap of the palm's face (the palm disc, r 45 mm as a 16-gon, or F3's
+// fixed knuckle box, both on the palm link) with the box face, so every palm
+// contact lies on the boundary of the palm shape's face or on an edge of
+// the box face, and a face region has at least 3 corners.
+TEST_F(BarrettSimulation, APalmFlatOnAFaceGivesTheCornersOfTheOverlap) {
+  const geometry::Shape box =
+      geometry::Box(0.07, 0.14, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)));
+  const objects::Object obj = MakeObject({box}, "box", "cardboard");
+  const GraspSimulator sim(obj, barrett);
+  // On the boundary of a box's face: at least two coordinates at the box's
+  // half size (the face's own and an edge's); of a cylinder's end face: at
+  // its radius. Within the contact tolerance: a slightly tilted face's region
+  // ends where the gap reaches the tolerance, near the edge.
+  auto on_boundary = [](const geometry::Shape& shape, const Isometry3d& X_OF, const Vector3d& p_O) {
+    const Vector3d p_S = (X_OF * shape.X_FS).inverse() * p_O;
+    if (shape.kind == geometry::ShapeKind::kCylinder) {
+      return std::abs(std::hypot(p_S.x(), p_S.y()) - shape.size.x()) < 1e-4;
+    }
+    int at_half = 0;
+    for (int i = 0; i < 3; ++i) at_half += std::abs(std::abs(p_S[i]) - 0.5 * shape.size[i]) < 1e-4;
+    return at_half >= 2;
+  };
+  int flat = 0;
+  for (const Approach& a : ApproachGrid::Parse("5x8x4", false).All()) {
+    const GraspOutcome out = sim.Simulate("wrap", a);
+    int n_palm = 0;
+    for (const auto& c : out.contacts) {
+      if (c.contact.link != "palm") continue;
+      ++n_palm;
+      bool on_edge = on_boundary(box, Isometry3d::Identity(), c.contact.p_OC);
+      for (const auto& shape : barrett.link(0).collision)
+        on_edge = on_edge || on_boundary(shape, out.X_OH, c.contact.p_OC);
+      EXPECT_TRUE(on_edge) << "palm contact inside its region: " << c.contact.p_OC.transpose();
+    }
+    flat += n_palm >= 3;
+  }
+  EXPECT_GT(flat, 0);
+}
+
+// Self-collision: a finger that closes onto another part of the hand stops
+// there. A rod under the palm blocks F3 only; F1 and F2 curl on past it
+// until they meet the hand, below their joint limit.
+TEST_F(BarrettSimulation, SelfCollisionStopsAFinger) {
+  const objects::Object rod = MakeObject(
+      {geometry::Cylinder(0.004, 0.30,
+                          Isometry3d(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX())) *
+                              Eigen::Translation3d(0, 0, 0))},
+      "rod");
+  SimulationOptions options;
+  options.table = false;
+  const GraspSimulator sim(rod, barrett, options);
+  Approach a;  // from above, psi = 0: the fingers close in the y-z plane
+  const GraspOutcome out = sim.Simulate("wrap", a);
+  ASSERT_TRUE(out.status == GraspStatus::kForceClosure ||
+              out.status == GraspStatus::kNoForceClosure)
+      << StatusName(out.status);
+  const int f1 = 1;  // DOF order: spread, f1, f2, f3
+  ASSERT_EQ(barrett.dofs()[f1].name, "f1");
+  for (const auto& c : out.contacts) EXPECT_EQ(c.contact.link.rfind("f1", 0), std::string::npos);
+  // Without the self-collision rule F1 would close to its limit.
+  EXPECT_LT(out.dofs[f1], barrett.dofs()[f1].upper - 1e-3);
+  EXPECT_GT(sim.HandObjectDistance(out.X_OH, out.joints), 0.0);
+}
+
+// The outcome of a grasp does not jump under perturbations far below the
+// contact tolerance (1e-13 m, a quaternion round trip): no face is chosen by
+// a tie. Where a link meets an edge or a rim, the normal is the separating
+// direction (GraspIt!'s rule); before, a palm on the mug's rim flipped
+// between the rim's top and side normals, and a stored grasp failed to
+// reproduce from the database's copy of its pose.
+TEST(GraspSimulatorBuiltins, OutcomesAreStableUnderTinyPerturbationsOfThePose) {
+  const objects::Object mug = objects::LoadObject("mug", "full");
+  for (const auto& [hand_name, grasp] :
+       {std::pair<std::string, std::string>{"robonaut", "thumb_wrap"}, {"barrett", "wrap"}}) {
+    const auto& hand = hands::BuiltinHand(hand_name);
+    const GraspSimulator sim(mug, hand);
+    const auto& g = hand.FindGraspType(grasp);
+    for (const Approach& a : ApproachGrid::Parse("5x9x5", false).All()) {
+      const Isometry3d X = sim.PregraspPose(g, a);
+      const GraspOutcome out = sim.SimulateFrom(g, X, 0.0);
+      if (out.status != GraspStatus::kForceClosure && out.status != GraspStatus::kNoForceClosure)
+        continue;
+      Isometry3d Y = X;
+      Y.translation() += Vector3d(1e-13, -1e-13, 1e-13);
+      Y.linear() = Eigen::Quaterniond(
+                       Eigen::Quaterniond(X.linear()).coeffs() + Eigen::Vector4d::Constant(1e-15))
+                       .normalized()
+                       .toRotationMatrix();
+      const GraspOutcome again = sim.SimulateFrom(g, Y, 0.0);
+      EXPECT_EQ(out.status, again.status) << hand_name << " " << a.theta << " " << a.phi << " "
+                                          << a.psi;
+      EXPECT_NEAR(out.quality.epsilon_l1, again.quality.epsilon_l1, 1e-6);
+    }
   }
 }
 
