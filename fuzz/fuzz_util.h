@@ -26,6 +26,12 @@
 
 namespace graspx::fuzz {
 
+/// A valid 0.1 m box (OBJ) for inputs that name a mesh file ("box.obj").
+inline constexpr char kBoxObj[] =
+    "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nv 0 0 0.1\nv 0.1 0 0.1\nv 0.1 0.1 0.1\n"
+    "v 0 0.1 0.1\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+    "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+
 /// A private directory of this process (removed at exit).
 inline const std::filesystem::path& ScratchDir() {
   static const std::filesystem::path dir = [] {

@@ -171,6 +171,17 @@ MAGIC = {"obj": b"v ", "stl": b"solid ", "binary.stl": b"", "ply": b"ply\nformat
          "glb": struct.pack("<4sII", b"glTF", 2, 600)}
 
 
+def changed(base, changes):
+    """A deep copy of the document `base` with `changes` (None removes a key)."""
+    doc = json.loads(json.dumps(base))
+    for k, v in changes.items():
+        if v is None:
+            doc.pop(k, None)
+        else:
+            doc[k] = v
+    return doc
+
+
 def ext_of(kind):
     return kind.split(".")[-1]
 
@@ -463,13 +474,7 @@ def scenes():
             "target": "orange", "hand": "barrett", "grasp": "wrap"}
 
     def scene(**changes):
-        doc = json.loads(json.dumps(base))
-        for k, v in changes.items():
-            if v is None:
-                doc.pop(k, None)
-            else:
-                doc[k] = v
-        return doc
+        return changed(base, changes)
 
     def obj(**changes):
         o = {"name": "orange", "pose": [0.6, 0.0, 0.0]}
@@ -567,13 +572,7 @@ def quality():
     base = {"mu": 0.5, "center": [0, 0, 0], "torque_scale": 0.03, "contacts": c}
 
     def q(**changes):
-        doc = json.loads(json.dumps(base))
-        for k, v in changes.items():
-            if v is None:
-                doc.pop(k, None)
-            else:
-                doc[k] = v
-        return doc
+        return changed(base, changes)
 
     cases = {
         "not_json": "{\"contacts\": [",
