@@ -47,6 +47,11 @@ targets=("$@")
 [ "${#targets[@]}" -gt 0 ] || targets=("${all_targets[@]}")
 
 source "$here/scripts/sanitizers/env.sh"
+# The import time limit (objects/src/isolated.cpp, 10 s by default) must stay
+# below libFuzzer's hang bound (-timeout=10): inputs that make assimp loop
+# (lying PLY/OFF headers in the seeds) are refused after 3 s, as in the
+# hostile corpus (tests/hostile/hostile_test.cpp).
+export GRASPX_IMPORT_TIMEOUT="${GRASPX_IMPORT_TIMEOUT:-3}"
 flags="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
@@ -94,8 +99,24 @@ for t in "${targets[@]}"; do
   else
     "$exe" "${common[@]}" -max_total_time="$seconds" "$corpus" >"$log" 2>&1 || ok=0
   fi
-  grep -E '^stat::number_of_executed_units|^#[0-9]+ *DONE' "$log" | tail -2 || true
-  if [ "$ok" = 0 ] || [ -n "$(ls -A "$findings")" ]; then
+  grep -E '^stat::number_of_executed_units' "$log" | tail -1 || true
+  # The mesh importer runs in a forked child (objects/src/isolated.cpp),
+  # which inherits libFuzzer's crash, leak and malloc-limit handlers: when
+  # assimp crashes or over-allocates there, the child writes an artifact and
+  # dies, and the parent refuses the input cleanly (exit 2), as designed.
+  # Such artifacts are kept apart (findings/<target>/child/) and reported;
+  # only a failure of the fuzzer process itself (its exit status, with the
+  # artifact named in its log) fails the stage.
+  child_findings=0
+  if [ "$ok" = 1 ]; then
+    mkdir -p "$findings/child"
+    while IFS= read -r -d '' f; do
+      mv -f "$f" "$findings/child/" && child_findings=$((child_findings + 1))
+    done < <(find "$findings" -maxdepth 1 -type f -print0)
+    [ "$child_findings" = 0 ] ||
+      echo "   $child_findings input(s) crashed or over-allocated in the isolated importer (refused cleanly): $findings/child/"
+  fi
+  if [ "$ok" = 0 ]; then
     failed+=("$t")
     tail -60 "$log"
   fi
