@@ -3,7 +3,12 @@
 # UndefinedBehaviorSanitizer (LeakSanitizer on) and run.
 #
 # Its own build directory (GRASPX_SANITIZE_BUILD_DIR, default build-sanitize),
-# -O1 -g, no benchmarks (they are not tests and double the build). Any ASan,
+# -O1 -g1 (line tables: reports keep file:line, the build is much lighter
+# than with full debug information), only graspx and the test executables
+# (no benchmarks), and not geometry_fcl_accuracy_test: it compiles FCL's
+# headers, the slowest file of the tree under ASan, to compare graspx's GJK
+# with FCL (third party) -- the Release suite runs it, and the GJK code is
+# exercised under the sanitizers by every geometry, objects and planner test. Any ASan,
 # UBSan or LSan report fails the test that produced it: UBSan is built
 # -fno-sanitize-recover, ASan/LSan exit non-zero. The only suppressions are
 # third-party leaks, listed and explained in scripts/sanitizers/lsan.supp.
@@ -19,7 +24,8 @@ build_dir="${GRASPX_SANITIZE_BUILD_DIR:-$here/build-sanitize}"
 jobs="${GRASPX_JOBS:-$(nproc)}"
 source "$here/scripts/sanitizers/env.sh"
 
-flags="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+flags="-O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+excluded_targets=" geometry_fcl_accuracy_test "
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 start=$SECONDS
@@ -28,10 +34,15 @@ cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DGRASPX_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
-cmake --build "$build_dir" -j "$jobs"
+targets=(graspx)
+for t in $(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \([A-Za-z0-9_]*_test\)$/\1/p'); do
+  [[ "$excluded_targets" == *" $t "* ]] || targets+=("$t")
+done
+cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}"
 echo "sanitize: built in $((SECONDS - start)) s"
 start=$SECONDS
 cd "$build_dir"
-if [ "$#" -eq 0 ]; then set -- -E '^Corpus/Hostile|^HostileCorpus|^MachineFailures'; fi
+# The targets not built show up as <target>_NOT_BUILT.
+if [ "$#" -eq 0 ]; then set -- -E '^Corpus/Hostile|^HostileCorpus|^MachineFailures|_NOT_BUILT'; fi
 ctest --output-on-failure -j "$jobs" --timeout 900 "$@"
 echo "sanitize: tests ran in $((SECONDS - start)) s"
