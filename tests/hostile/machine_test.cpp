@@ -17,8 +17,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -404,6 +407,58 @@ TEST(BuildSignals, StopAfterTheCurrentBatchAndResume) {
   }
 }
 
+/// A closed UV sphere of radius 5 cm with `n` x `n` quads (2 n (n - 1)
+/// triangles) as a binary STL (normals left zero: readers recompute them).
+void WriteSphereStl(const fs::path& path, int n) {
+  using P = std::array<float, 3>;
+  auto at = [&](int i, int j) {  // i: latitude 0..n, j: longitude
+    const double theta = M_PI * i / n, phi = 2 * M_PI * (j % n) / n;
+    return P{static_cast<float>(0.05 * std::sin(theta) * std::cos(phi)),
+             static_cast<float>(0.05 * std::sin(theta) * std::sin(phi)),
+             static_cast<float>(0.05 * std::cos(theta))};
+  };
+  std::string bytes(84, '\0');
+  std::uint32_t count = 0;
+  auto add = [&](const P& a, const P& b, const P& c) {
+    bytes.append(12, '\0');
+    for (const P* p : {&a, &b, &c}) bytes.append(reinterpret_cast<const char*>(p->data()), 12);
+    bytes.append(2, '\0');
+    ++count;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i > 0) add(at(i, j), at(i + 1, j), at(i, j + 1));
+      if (i < n - 1) add(at(i, j + 1), at(i + 1, j), at(i + 1, j + 1));
+    }
+  }
+  std::memcpy(&bytes[80], &count, 4);
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// Resource limits (docs/reliability.md): a mesh of a million triangles is
+// handled, or refused with a message, never an out-of-memory kill; with a
+// small import memory limit it is refused naming the file.
+TEST_F(MachineFailures, MillionTriangleMeshIsHandledOrRefused) {
+  ScratchDir dir;
+  const fs::path mesh = dir / "sphere.stl";
+  WriteSphereStl(mesh, 708);  // 1,001,112 triangles, 50 MB
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = RunGraspx("object-info --object '" + mesh.string() + "' --json");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << "exit " << r.exit_code << ":\n" << r.err;
+  if (r.exit_code == 2) {
+    EXPECT_NE(r.err.find("sphere.stl"), std::string::npos) << r.err;
+  }
+  std::cout << "1,001,112 triangles: exit " << r.exit_code << " in " << seconds << " s\n";
+  ::setenv("GRASPX_IMPORT_MEMORY_MB", "64", 1);
+  const auto small = RunGraspx("object-info --object '" + mesh.string() + "' --json");
+  ::unsetenv("GRASPX_IMPORT_MEMORY_MB");
+  EXPECT_EQ(small.exit_code, 2) << small.err;
+  EXPECT_NE(small.err.find("graspx: error: "), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("sphere.stl"), std::string::npos) << small.err;
+}
+
 /// A size-limited tmpfs mounted on a fresh directory (unmounted on exit).
 class SmallDisk {
  public:
@@ -491,8 +546,8 @@ TEST_F(MachineFailures, ReadOnlyDatabaseOrDirectoryFailsBeforeAnyWork) {
   }
   EXPECT_EQ(ReadFile(db), before);
   // Reading needs no write access (the database at rest has no -wal/-shm).
-  const auto read = RunGraspx("export --db '" + db.string() + "' --output '" +
-                              (dir / "read.csv").string() + "'");
+  const auto read =
+      RunGraspx("export --db '" + db.string() + "' --output '" + (dir / "read.csv").string() + "'");
   EXPECT_EQ(read.exit_code, 0) << read.err;
   EXPECT_EQ(ReadFile(db), before);
 }
