@@ -363,12 +363,7 @@ def hands():
     def hand(**changes):
         doc = barrett()
         doc["urdf"] = urdf
-        for k, v in changes.items():
-            if v is None:
-                doc.pop(k, None)
-            else:
-                doc[k] = v
-        return doc
+        return changed(doc, changes)
 
     def dof(i, **changes):
         doc = hand()
