@@ -16,6 +16,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -107,6 +108,7 @@ def main():
     ap.add_argument("--out", default=None, help="report directory (default docs/, --quick: a temp dir)")
     ap.add_argument("--quick", action="store_true", help="reduced size (CI)")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--keep-db", action="store_true", help="keep the experience database and print its path")
     a = ap.parse_args()
     out_dir = a.out or (tempfile.mkdtemp(prefix="graspx_repro_") if a.quick
                         else os.path.join(here, "..", "docs"))
@@ -187,6 +189,10 @@ def main():
                  time.time() - t0)
     print("reproduce: wrote %s (%.0f s)" % (os.path.join(out_dir, "reproduction.md"),
                                            time.time() - t0))
+    if a.keep_db:
+        print("reproduce: experience database %s" % db)
+    else:
+        shutil.rmtree(work)
 
 
 def fmt_rates(r):
