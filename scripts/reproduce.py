@@ -108,6 +108,8 @@ def main():
     ap.add_argument("--out", default=None, help="report directory (default docs/, --quick: a temp dir)")
     ap.add_argument("--quick", action="store_true", help="reduced size (CI)")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--precision-grid", default=None,
+                    help="precision grid AxBxCxD (default the seed's 9x17x9x6; --quick 5x9x5x3)")
     ap.add_argument("--keep-db", action="store_true", help="keep the experience database and print its path")
     a = ap.parse_args()
     out_dir = a.out or (tempfile.mkdtemp(prefix="graspx_repro_") if a.quick
@@ -118,6 +120,7 @@ def main():
     db = os.path.join(work, "experience.db")
     g = Runner(a.graspx, a.threads)
     power_grid, precision_grid = ("5x9x5", "5x9x5x3") if a.quick else ("9x17x9", "9x17x9x6")
+    precision_grid = a.precision_grid or precision_grid
     trials, top = (10, 10) if a.quick else (50, 50)
     errors = [0.0, 0.01, 0.02, 0.03, 0.04]
     err_arg = ",".join(str(e) for e in errors)
@@ -147,9 +150,12 @@ def main():
                 robust[(obj, hand, grasp)] = None
                 curves.append(("%s %s (no FC)" % (hand, grasp), [None] * len(errors)))
                 continue
+            # Rotation tolerance only where Table II has a row (the search
+            # runs every tested grasp to its first failure on both signs).
+            rot = ["--rotations", "--rotation-step", rot_step] if any(
+                (obj, hand, grasp) == row[:3] for row in TABLE2) else []
             doc = g.run("robustness", "--db", db, "--object", obj, "--hand", hand, "--grasp", grasp,
-                        "--top", top, "--errors", err_arg, "--trials", trials, "--no-store",
-                        "--rotations", "--rotation-step", rot_step)
+                        "--top", top, "--errors", err_arg, "--trials", trials, "--no-store", *rot)
             robust[(obj, hand, grasp)] = doc
             curves.append(("%s %s" % (hand, grasp), rates(doc)))
         name = "fig%d_%s.svg" % (FIGURES[obj], obj) if obj in FIGURES else "rice_box.svg"
