@@ -406,7 +406,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
                          const HandMaterials& materials, const SceneParams& params)
     : impl_(std::make_unique<Impl>(object, hand, params)) {
   Impl& s = *impl_;
-  s.moving = MovingPartsOf(hand, grasp);
+  s.moving = MovingPartsOf(hand, grasp, params.drive_all_dofs);
   s.X_WH = X_WH;
   s.config = std::make_unique<btDefaultCollisionConfiguration>();
   s.dispatcher = std::make_unique<btCollisionDispatcher>(s.config.get());

@@ -53,6 +53,9 @@ struct SceneParams {
   /// simulator's, planner::GraspSimulator::SelfCollisionPairs), except those
   /// that already penetrate at the preshape; empty: none do.
   std::vector<std::pair<int, int>> self_pairs;
+  /// DOFs that do not close are moving joints held at the preshape
+  /// (MovingPartsOf's drive_all); false: welded.
+  bool drive_all_dofs = true;
 };
 
 /// The bodies a contact point is between.
@@ -75,7 +78,8 @@ struct ScenePoint {
 class BulletScene {
  public:
   /// Builds the world with the hand preshaped to `grasp` at X_WH (= X_OH at
-  /// the start). DOFs with closing speed 0 are welded at the preshape.
+  /// the start). DOFs with closing speed 0 are moving joints held at the
+  /// preshape (params.drive_all_dofs) or welded there.
   /// @throws std::invalid_argument for an unknown material.
   BulletScene(const objects::Object& object, const hands::HandModel& hand,
               const hands::GraspType& grasp, const Eigen::Isometry3d& X_WH,

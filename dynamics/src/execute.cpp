@@ -64,6 +64,7 @@ ControllerParams ControllerParamsOf(const DynamicOptions& opt) {
   p.kd = opt.kd;
   p.side_estimate = opt.side_estimate;
   p.centre_of_pressure = opt.centre_of_pressure;
+  p.finger_loops = opt.finger_loops;
   p.kv = opt.kv;
   p.fade_time = opt.fade_time;
   p.contact_deceleration = opt.contact_deceleration;
@@ -75,6 +76,7 @@ SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptio
   p.step = opt.step;
   p.solver_iterations = opt.solver_iterations;
   if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
+  p.drive_all_dofs = opt.drive_all_dofs;
   return p;
 }
 
@@ -155,7 +157,7 @@ struct Execution {
     tau = VectorXd::Zero(hand.num_dofs());
     dampers.assign(hand.num_dofs(), Damper{});
     for (int d = 0; d < hand.num_dofs(); ++d) {
-      if (!scene.moving().dof[d]) continue;
+      if (!scene.moving().closing[d]) continue;
       tau(d) = opt.kv * 20 * (grasp.preshape(d) - s(d));
       dampers[d].gain = opt.kv;
     }
@@ -168,21 +170,21 @@ struct Execution {
     input.dofs = s;
     input.dof_rates = sd;
     input.pad_forces.resize(nf);
+    const ControllerParams& cp = controller.params();
+    const bool graspx = cp.law == ControlLaw::kGraspx;
+    std::vector<std::vector<HandContact>> sensed(nf);
     for (int i = 0; i < nf; ++i) {
       const ControlledFinger& f = controller.fingers()[i];
-      const double raw =
-          PadForce(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link], on_object);
+      static const std::vector<int> kPadOnly;
+      sensed[i] = SensedContacts(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link],
+                                 graspx && opt.link_force ? f.links : kPadOnly, on_object);
+      double raw = 0.0;
+      for (const HandContact& c : sensed[i]) raw += c.normal_force;
       input.pad_forces(i) = pad_filters[i].Update(raw, opt.step);
     }
-    const ControllerParams& cp = controller.params();
-    if (cp.law == ControlLaw::kGraspx && cp.centre_of_pressure) {
-      std::vector<Vector3d> centres(nf);
-      for (int i = 0; i < nf; ++i) {
-        const ControlledFinger& f = controller.fingers()[i];
-        centres[i] =
-            PadPressureCentre(hand.link(f.link).sensors[f.sensor], f.link, X_WL[f.link], on_object);
-      }
-      input.levers = PadLevers(hand, controller.fingers(), breakaway, downstream, X_WL, &centres);
+    if (graspx && cp.centre_of_pressure) {
+      input.levers =
+          SensedContactLevers(hand, controller.fingers(), breakaway, downstream, X_WL, sensed);
     } else {
       input.levers = PadLevers(hand, controller.fingers(), breakaway, downstream, X_WL);
     }

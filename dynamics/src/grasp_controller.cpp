@@ -26,6 +26,12 @@ std::vector<ControlledFinger> ControlledFingers(const hands::HandModel& hand,
           f.dofs.push_back(d);
       }
       std::sort(f.dofs.begin(), f.dofs.end());
+      for (int k = l; k >= 0;) {
+        const int j = hand.link(k).parent_joint;
+        if (j < 0 || !(grasp.closing_speed(hand.dof_of_joint(j)) > 0)) break;
+        f.links.push_back(k);
+        k = hand.joint(j).parent_link;
+      }
       if (!f.dofs.empty()) fingers.push_back(f);
     }
   }
@@ -146,6 +152,29 @@ double GraspController::ForceCommand(double e2, double f2_des, double dt) {
   return f2;
 }
 
+void GraspController::FingerForceLoops(const ControllerInput& in, double f2_des, double f2,
+                                       double dt, Eigen::VectorXd* F) {
+  const ControllerParams& p = params_;
+  int n_other_contact = 0;
+  for (int i : others_) n_other_contact += state_[i].t_contact >= 0 ? 1 : 0;
+  const double cap = p.ki > 0 ? p.integral_limit * p.desired_force / p.ki : 0.0;
+  auto loop = [&](int i, double share) {
+    FingerState& st = state_[i];
+    if (st.t_contact < 0) return share;
+    const double e = share - in.pad_forces(i);
+    st.force_integral = std::clamp(st.force_integral + e * dt, -cap, cap);
+    return share + p.kp * e + p.ki * st.force_integral;
+  };
+  const int n_thumb = static_cast<int>(thumbs_.size());
+  const int n_other = static_cast<int>(others_.size());
+  // Replace each finger's part of f2 by its own loop; keep the position terms.
+  for (int i : thumbs_) (*F)(i) += loop(i, f2_des / n_thumb) - f2 / n_thumb;
+  for (int i : others_) {
+    const double share = f2_des / std::max(1, n_other_contact);
+    (*F)(i) += loop(i, share) - f2 / n_other;
+  }
+}
+
 Eigen::VectorXd GraspController::FingerForces(const ControllerInput& in, double dt,
                                               ControllerOutput* out) {
   const int nf = static_cast<int>(fingers_.size());
@@ -184,6 +213,7 @@ Eigen::VectorXd GraspController::FingerForces(const ControllerInput& in, double 
     F(i) = (thumbs_.empty() ? f2 / n_other : (f2 + f3) / n_other) +
            (n_other >= 2 ? 2 * p.kp * (rel - rel_des) : 0.0);
   }
+  if (p.law == ControlLaw::kGraspx && p.finger_loops) FingerForceLoops(in, out->f2_des, f2, dt, &F);
   return F;
 }
 

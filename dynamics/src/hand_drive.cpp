@@ -5,11 +5,20 @@
 #include <cmath>
 
 namespace graspx::dynamics {
+namespace {
+constexpr double kMaxHoldRate = 2.0;  // rad/s: a held DOF returns to its preshape at most this fast
+}  // namespace
 
-MovingParts MovingPartsOf(const hands::HandModel& hand, const hands::GraspType& grasp) {
+MovingParts MovingPartsOf(const hands::HandModel& hand, const hands::GraspType& grasp,
+                          bool drive_all) {
   MovingParts m;
   m.dof.assign(hand.num_dofs(), false);
-  for (int d = 0; d < hand.num_dofs(); ++d) m.dof[d] = grasp.closing_speed(d) > 0;
+  m.closing.assign(hand.num_dofs(), false);
+  m.preshape = grasp.preshape;
+  for (int d = 0; d < hand.num_dofs(); ++d) {
+    m.closing[d] = grasp.closing_speed(d) > 0;
+    m.dof[d] = m.closing[d] || drive_all;
+  }
   m.joint.assign(hand.num_joints(), false);
   for (int j = 0; j < hand.num_joints(); ++j) m.joint[j] = m.dof[hand.dof_of_joint(j)];
   return m;
@@ -52,7 +61,12 @@ std::vector<JointCommand> DriveJoints(const hands::HandModel& hand, const Moving
     const double ratio = drive.ratio != 0 ? drive.ratio : 1.0;
     JointCommand& dc = cmd[drive.joint];
     dc.torque = std::clamp(tau_dof(d) / ratio, -limit, limit);
-    if (!dampers.empty() && dampers[d].gain > 0) {
+    if (!moving.closing[d]) {  // held at the preshape by position control
+      dc.motor = true;
+      dc.motor_velocity =
+          ratio * std::clamp((moving.preshape(d) - s(d)) / (5 * dt), -kMaxHoldRate, kMaxHoldRate);
+      dc.motor_torque = limit;
+    } else if (!dampers.empty() && dampers[d].gain > 0) {
       dc.motor = true;
       dc.motor_velocity = ratio * dampers[d].rate;
       dc.motor_torque =
@@ -83,7 +97,8 @@ void UpdateBreakaway(const hands::HandModel& hand, const MovingParts& moving,
                      BreakawayState* breakaway) {
   for (int d = 0; d < hand.num_dofs(); ++d) {
     const hands::Dof& dof = hand.dof(d);
-    if (!moving.dof[d] || !dof.breakaway || breakaway->broken[d] || dof.joints.size() < 2) continue;
+    if (!moving.closing[d] || !dof.breakaway || breakaway->broken[d] || dof.joints.size() < 2)
+      continue;
     if (tau_dof(d) < dof.breakaway_torque || std::abs(sd(d)) > 0.05) continue;
     const int proximal = dof.joints[0].joint;
     const int proximal_link = hand.joint(proximal).child_link;

@@ -12,13 +12,18 @@
 
 namespace graspx::dynamics {
 
-/// Which DOFs move in a grasp type (closing speed > 0) and which joints they
-/// drive; the others are welded at the preshape.
+/// Which DOFs are simulated as moving joints in a grasp type and which of
+/// them close. A DOF closes when its closing speed is > 0; with
+/// `drive_all` every other DOF moves too, held at its preshape value by
+/// position control (DriveJoints), else it is welded at the preshape.
 struct MovingParts {
-  std::vector<bool> dof;    ///< per DOF
-  std::vector<bool> joint;  ///< per joint: its DOF moves
+  std::vector<bool> dof;      ///< per DOF: a moving (driven) joint
+  std::vector<bool> closing;  ///< per DOF: closes (closing speed > 0)
+  std::vector<bool> joint;    ///< per joint: its DOF moves
+  Eigen::VectorXd preshape;   ///< the grasp type's DOF values (rad), the held DOFs' targets
 };
-MovingParts MovingPartsOf(const hands::HandModel& hand, const hands::GraspType& grasp);
+MovingParts MovingPartsOf(const hands::HandModel& hand, const hands::GraspType& grasp,
+                          bool drive_all = true);
 
 /// Breakaway state of the DOFs (one-way, as on the real hand).
 struct BreakawayState {
@@ -52,8 +57,12 @@ struct JointCommand {
 /// every further coupled joint follows ratio * s + offset by a velocity motor
 /// with target rate ratio * sd + (target - q) / (5 dt), at most 2 N m; after
 /// breakaway the proximal joint is held at its angle by a motor of at most
-/// 5 N m and the distal joint is driven. Joints of DOFs that do not move get
-/// no command.
+/// 5 N m and the distal joint is driven. A moving DOF that does not close is
+/// held at its preshape value: its driving joint gets tau_dof / ratio (the
+/// gravity feed-forward) and a velocity motor towards the preshape
+/// (rate (preshape - s) / (5 dt), at most 2 rad/s) of at most the joint's
+/// effort; its dampers are ignored. Joints of DOFs that do not move get no
+/// command.
 std::vector<JointCommand> DriveJoints(const hands::HandModel& hand, const MovingParts& moving,
                                       const BreakawayState& breakaway,
                                       const Eigen::VectorXd& tau_dof,
@@ -61,7 +70,7 @@ std::vector<JointCommand> DriveJoints(const hands::HandModel& hand, const Moving
                                       const Eigen::VectorXd& s, const Eigen::VectorXd& sd,
                                       double dt);
 
-/// Breakaway (Barrett TorqueSwitch): a moving breakaway DOF with at least two
+/// Breakaway (Barrett TorqueSwitch): a closing breakaway DOF with at least two
 /// joints breaks when its commanded torque exceeds breakaway_torque, it has
 /// stalled (|sd| < 0.05 rad/s), its proximal link touches the object
 /// (link_touches_object, per link) and none of its distal links does (the

@@ -39,6 +39,53 @@ Eigen::VectorXd GravityCompensation(const hands::HandModel& hand, const MovingPa
   return tau;
 }
 
+namespace {
+
+/// The rate of p_W along n_W per unit rate of DOF d, for a point on `link`.
+double LeverAt(const hands::HandModel& hand, int d, const BreakawayState& breakaway,
+               const std::vector<std::vector<bool>>& downstream,
+               const std::vector<Eigen::Isometry3d>& X_WL, int link, const Eigen::Vector3d& p_W,
+               const Eigen::Vector3d& n_W) {
+  const hands::Dof& dof = hand.dof(d);
+  const bool broken = breakaway.broken[d];
+  const int first = DrivingCoupling(dof, broken);
+  const int last = broken ? first + 1 : static_cast<int>(dof.joints.size());
+  double lever = 0.0;
+  for (int k = first; k < last; ++k) {
+    const hands::Coupling& c = dof.joints[k];
+    if (!downstream[c.joint][link]) continue;
+    const hands::Joint& joint = hand.joint(c.joint);
+    const Eigen::Isometry3d X_WJ = X_WL[joint.parent_link] * joint.X_PJ;
+    const Eigen::Vector3d a_W = X_WJ.linear() * joint.axis_J;
+    lever += c.ratio * n_W.dot(a_W.cross(p_W - X_WJ.translation()));
+  }
+  return lever;
+}
+
+}  // namespace
+
+Eigen::MatrixXd SensedContactLevers(const hands::HandModel& hand,
+                                    const std::vector<ControlledFinger>& fingers,
+                                    const BreakawayState& breakaway,
+                                    const std::vector<std::vector<bool>>& downstream,
+                                    const std::vector<Eigen::Isometry3d>& X_WL,
+                                    const std::vector<std::vector<HandContact>>& sensed) {
+  Eigen::MatrixXd lever = PadLevers(hand, fingers, breakaway, downstream, X_WL);
+  for (int i = 0; i < static_cast<int>(fingers.size()); ++i) {
+    double total = 0.0;
+    for (const HandContact& c : sensed[i]) total += c.normal_force;
+    if (!(total > 1e-9)) continue;
+    for (int d : fingers[i].dofs) {
+      double l = 0.0;
+      for (const HandContact& c : sensed[i])
+        l += c.normal_force / total *
+             LeverAt(hand, d, breakaway, downstream, X_WL, c.link, c.p_W, c.n_W);
+      lever(i, d) = l;
+    }
+  }
+  return lever;
+}
+
 Eigen::MatrixXd PadLevers(const hands::HandModel& hand,
                           const std::vector<ControlledFinger>& fingers,
                           const BreakawayState& breakaway,
@@ -51,20 +98,8 @@ Eigen::MatrixXd PadLevers(const hands::HandModel& hand,
     const Eigen::Isometry3d X_WS = X_WL[f.link] * hand.link(f.link).sensors[f.sensor].X_LS;
     const Eigen::Vector3d p_WS = p_W_pads ? (*p_W_pads)[i] : Eigen::Vector3d(X_WS.translation());
     const Eigen::Vector3d n_W = X_WS.linear().col(2);
-    for (int d : f.dofs) {
-      const hands::Dof& dof = hand.dof(d);
-      const bool broken = breakaway.broken[d];
-      const int first = DrivingCoupling(dof, broken);
-      const int last = broken ? first + 1 : static_cast<int>(dof.joints.size());
-      for (int k = first; k < last; ++k) {
-        const hands::Coupling& c = dof.joints[k];
-        if (!downstream[c.joint][f.link]) continue;
-        const hands::Joint& joint = hand.joint(c.joint);
-        const Eigen::Isometry3d X_WJ = X_WL[joint.parent_link] * joint.X_PJ;
-        const Eigen::Vector3d a_W = X_WJ.linear() * joint.axis_J;
-        lever(i, d) += c.ratio * n_W.dot(a_W.cross(p_WS - X_WJ.translation()));
-      }
-    }
+    for (int d : f.dofs)
+      lever(i, d) = LeverAt(hand, d, breakaway, downstream, X_WL, f.link, p_WS, n_W);
   }
   return lever;
 }

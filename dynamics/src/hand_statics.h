@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "graspx/dynamics/grasp_controller.h"
+#include "graspx/dynamics/tactile.h"
 #include "graspx/hands/hand_model.h"
 #include "hand_drive.h"
 
@@ -40,5 +41,19 @@ Eigen::MatrixXd PadLevers(const hands::HandModel& hand,
                           const std::vector<std::vector<bool>>& downstream,
                           const std::vector<Eigen::Isometry3d>& X_WL,
                           const std::vector<Eigen::Vector3d>* p_W_pads = nullptr);
+
+/// As PadLevers, with each finger's lever the force-weighted mean over the
+/// contacts it senses (sensed[i]: link, point, normal into the object,
+/// normal force as the weight) of ratio * n_W . (a_W x (p_W - p_WJ)) over
+/// the finger's driving joints upstream of the contact's link: the
+/// Jacobian transpose at the contacts that carry the finger's force (a
+/// finger touching with its proximal link gets no lever from its distal
+/// DOF). A finger sensing nothing gets PadLevers' lever at its pad centre.
+Eigen::MatrixXd SensedContactLevers(const hands::HandModel& hand,
+                                    const std::vector<ControlledFinger>& fingers,
+                                    const BreakawayState& breakaway,
+                                    const std::vector<std::vector<bool>>& downstream,
+                                    const std::vector<Eigen::Isometry3d>& X_WL,
+                                    const std::vector<std::vector<HandContact>>& sensed);
 
 }  // namespace graspx::dynamics

@@ -1,6 +1,7 @@
 // Tactile pads: contact-to-pad assignment, pad forces, low-pass filter.
 #include "graspx/dynamics/tactile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -58,6 +59,29 @@ Eigen::Vector3d PadPressureCentre(const hands::TactileSensor& sensor, int link,
     force += f;
   }
   return force > 1e-9 ? Eigen::Vector3d(sum / force) : X_WS.translation();
+}
+
+std::vector<HandContact> SensedContacts(const hands::TactileSensor& sensor, int pad_link,
+                                        const Eigen::Isometry3d& X_WL,
+                                        const std::vector<int>& links,
+                                        const std::vector<HandContact>& contacts,
+                                        const PadRegion& region) {
+  const Eigen::Isometry3d X_SW = (X_WL * sensor.X_LS).inverse();
+  std::vector<HandContact> out;
+  for (const HandContact& c : contacts) {
+    if (c.link == pad_link) {
+      const Eigen::Vector3d n_S = X_SW.linear() * c.n_W;
+      if (OnPad(sensor, X_SW * c.p_W, n_S, region)) {
+        HandContact s = c;
+        s.normal_force = c.normal_force * std::abs(n_S.z());
+        s.n_W = (X_WL * sensor.X_LS).linear().col(2);  // what a normal-force pad measures along
+        out.push_back(s);
+        continue;
+      }
+    }
+    if (std::find(links.begin(), links.end(), c.link) != links.end()) out.push_back(c);
+  }
+  return out;
 }
 
 LowPassFilter::LowPassFilter(double time_constant) : time_constant_(time_constant) {

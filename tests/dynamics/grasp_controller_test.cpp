@@ -68,6 +68,23 @@ TEST(ControlledFingers, BarrettWrapHasThreeFingersAndF3IsTheThumb) {
   EXPECT_EQ(fingers[2].dofs, std::vector<int>{3});
 }
 
+TEST(ControlledFingers, RobonautThumbWrapFingerLinksAreTheClosingChain) {
+  const auto& hand = hands::BuiltinHand("robonaut");
+  const auto fingers = ControlledFingers(hand, hand.FindGraspType("thumb_wrap"));
+  ASSERT_EQ(fingers.size(), 5u);
+  for (const ControlledFinger& f : fingers) {
+    std::vector<std::string> names;
+    for (int l : f.links) names.push_back(hand.link(l).name);
+    const std::string base = f.name.substr(0, f.name.find('_'));
+    // index/middle j0 (abduction) and thumb j0/j1 do not close: the chain
+    // stops below them (the thumb at its medial link); ring/little: j0
+    // closes all three links.
+    std::vector<std::string> expect = {base + "_distal", base + "_medial", base + "_proximal"};
+    if (base == "thumb") expect.pop_back();
+    EXPECT_EQ(names, expect) << f.name;
+  }
+}
+
 TEST(GraspController, VelocityControlBeforeContact) {
   GraspController c(Barrett(), Wrap(), ControlledFingers(Barrett(), Wrap()), {});
   ControllerInput in;
@@ -182,6 +199,22 @@ TEST(GraspController, GraspxLawAddsFeedForwardIntegralAndDamping) {
     EXPECT_DOUBLE_EQ(out.dampers[d].gain, p.kd);
     EXPECT_DOUBLE_EQ(out.dampers[d].rate, 0.0);
   }
+}
+
+TEST(GraspController, FingerLoopsGiveEachFingerItsShareOfTheGraspForce) {
+  ControllerParams p;  // graspx
+  p.finger_loops = true;
+  p.ki = 0.0;  // the proportional part only: F_i = S_i + kp (S_i - F_act_i)
+  GraspController c(Barrett(), Wrap(), ControlledFingers(Barrett(), Wrap()), p);
+  double t = 0.0;
+  const Eigen::Vector4d s(0, 0.8, 0.8, 0.8);  // x3 = x4 = 0: no position terms
+  const Eigen::Vector3d pads(1.0, 2.0, 4.0);
+  ControllerOutput out = Drive(c, s, pads, 1200, &t);  // past the 1 s ramp
+  ASSERT_DOUBLE_EQ(out.f2_des, 5.0);
+  // Shares by T^T: the thumb f2_des, the two fingers f2_des / 2.
+  EXPECT_NEAR(out.finger_forces(2), 5.0 + p.kp * (5.0 - 4.0), 1e-9);
+  EXPECT_NEAR(out.finger_forces(0), 2.5 + p.kp * (2.5 - 1.0), 1e-9);
+  EXPECT_NEAR(out.finger_forces(1), 2.5 + p.kp * (2.5 - 2.0), 1e-9);
 }
 
 TEST(GraspController, SideEstimateWhenOnlyOneSideSenses) {

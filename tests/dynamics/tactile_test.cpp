@@ -63,6 +63,35 @@ TEST(Tactile, PadForceSumsTheNormalComponentOfItsLinksContacts) {
   EXPECT_LT((PadPressureCentre(s, 5, X_WL, contacts) - X_WS.translation()).norm(), 1e-12);
 }
 
+TEST(Tactile, SensedContactsArePadContactsPlusTheFingersOtherLinks) {
+  const auto s = Pad();
+  const Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();  // pad link 3
+  const Eigen::Vector3d z_W = s.X_LS.linear().col(2);
+  const Eigen::Vector3d tilted = Eigen::Vector3d(0.6, 0, 0.8);  // |n . z_S| = 0.8
+  const std::vector<HandContact> contacts = {
+      {3, s.X_LS * Eigen::Vector3d(0, 0, 0), tilted, 2.0},  // on the pad: 1.6 N
+      {3, s.X_LS * Eigen::Vector3d(0.05, 0, 0), z_W, 3.0},  // pad link, off the pad
+      {2, Eigen::Vector3d(0, 0, 0.2), z_W, 4.0},            // the finger's proximal link
+      {7, Eigen::Vector3d(0, 0, 0.3), z_W, 5.0},            // another finger
+  };
+  struct Case {
+    std::vector<int> links;
+    double force;
+  };
+  for (const Case& k : std::vector<Case>{{{}, 1.6}, {{3, 2}, 1.6 + 3.0 + 4.0}, {{2}, 1.6 + 4.0}}) {
+    double sum = 0.0;
+    for (const HandContact& c : SensedContacts(s, 3, X_WL, k.links, contacts))
+      sum += c.normal_force;
+    EXPECT_NEAR(sum, k.force, 1e-12) << k.links.size();
+  }
+  // A pad contact carries the pad's normal (what the pad measures along).
+  const auto on_pad = SensedContacts(s, 3, X_WL, {}, contacts);
+  ASSERT_EQ(on_pad.size(), 1u);
+  EXPECT_LT((on_pad[0].n_W - z_W).norm(), 1e-12);
+  // The pad only: PadForce.
+  EXPECT_NEAR(PadForce(s, 3, X_WL, contacts), 1.6, 1e-12);
+}
+
 TEST(Tactile, PadAtFindsTheFirstPadHoldingAPoint) {
   hands::Link link;
   link.sensors = {Pad(), Pad()};

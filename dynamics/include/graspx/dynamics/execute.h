@@ -38,22 +38,35 @@ struct DynamicOptions {
   /// The control law: the seed's pure P law or graspx's (the default; its
   /// additions below, see ControllerParams and docs/dynamics.md).
   ControlLaw controller = ControlLaw::kGraspx;
-  double ramp_time = 1.0;              ///< desired grasp force ramp after the first contact (s)
-  double desired_force = 5.0;          ///< final desired grasp force f2_des (N), > 0
-  double kp = 2.0;                     ///< gain of D = diag(0, kp, 5 kp, kp) (N/N and N/rad)
-  bool feed_forward = true;            ///< graspx law: f2 = f2_des + kp e2 + ...
-  double ki = 10.0;                    ///< graspx law: integral gain on the grasp-force error (1/s)
-  double integral_limit = 2.0;         ///< graspx law: |ki * integral| <= this * desired_force
-  double kd = 0.004;                   ///< graspx law: joint damping in the grasp phase (N m s/rad)
-  bool side_estimate = true;           ///< graspx law: f2_act from the sensing side
-  bool centre_of_pressure = true;      ///< graspx law: levers at the pads' centres of pressure
-  double kv = 0.05;                    ///< velocity-controller gain before contact (N m s/rad)
-  double fade_time = 0.05;             ///< velocity controller switched off over this time (s)
-  double contact_deceleration = 15.0;  ///< encoder contact detection threshold (rad/s^2)
+  double ramp_time = 1.0;          ///< desired grasp force ramp after the first contact (s)
+  double desired_force = 5.0;      ///< final desired grasp force f2_des (N), > 0
+  double kp = 2.0;                 ///< gain of D = diag(0, kp, 5 kp, kp) (N/N and N/rad)
+  bool feed_forward = true;        ///< graspx law: f2 = f2_des + kp e2 + ...
+  double ki = 10.0;                ///< graspx law: integral gain on the grasp-force error (1/s)
+  double integral_limit = 2.0;     ///< graspx law: |ki * integral| <= this * desired_force
+  double kd = 0.004;               ///< graspx law: joint damping in the grasp phase (N m s/rad)
+  bool side_estimate = true;       ///< graspx law: f2_act from the sensing side
+  bool centre_of_pressure = true;  ///< graspx law: levers at the sensed contacts (J^T)
+  bool finger_loops = false;       ///< graspx law: one force loop per finger (measured worse)
+  /// graspx law: a finger senses its contacts off the pad too (its other
+  /// links, e.g. a Robonaut finger touching with its proximal link), as a
+  /// joint-torque or link-skin sensor would; false (default, measured no
+  /// better, docs/dynamics.md): the pad only, as the seed.
+  bool link_force = false;
+  double kv = 0.05;                     ///< velocity-controller gain before contact (N m s/rad)
+  double fade_time = 0.05;              ///< velocity controller switched off over this time (s)
+  double contact_deceleration = 15.0;   ///< encoder contact detection threshold (rad/s^2)
   double tactile_time_constant = 0.01;  ///< first-order low-pass of the tactile sensors (s)
   /// Hand links collide with each other: the kinematic simulator's pairs
   /// (GraspSimulator::SelfCollisionPairs, GraspIt!'s rule).
   bool self_collision = true;
+  /// Every DOF is a moving joint: those that do not close in the grasp type
+  /// (closing speed 0: the Barrett spread, the Robonaut thumb j0/j1 and
+  /// finger abduction in most types) are held at the preshape by position
+  /// control (a velocity motor of at most the joint's effort). Off by
+  /// default: welded at the preshape held more of the best kinematic grasps
+  /// (docs/dynamics.md, Barrett wrap rice box 9 vs 6 of 10).
+  bool drive_all_dofs = false;
   bool lift_test = false;      ///< raise the hand by lift_height after the settle time
   double lift_height = 0.05;   ///< m
   double lift_speed = 0.1;     ///< m/s

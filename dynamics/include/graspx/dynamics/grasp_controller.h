@@ -34,7 +34,10 @@ struct ControlledFinger {
   int link = -1;          ///< link carrying the pad
   int sensor = -1;        ///< index of the pad in hand.link(link).sensors
   std::vector<int> dofs;  ///< closing DOFs on the chain from the palm to the link, ascending
-  bool thumb = false;     ///< the finger that opposes the others (x3 centring)
+  /// The links the closing DOFs move on the chain to the pad, the pad's link
+  /// first (Robonaut index: distal, medial, proximal).
+  std::vector<int> links;
+  bool thumb = false;  ///< the finger that opposes the others (x3 centring)
 };
 
 /// The fingers of a grasp type: every pad on a link moved by at least one
@@ -75,17 +78,31 @@ struct ControllerParams {
   /// unsensed contacts and f2_act is that side's sum (the seed's sum / 2
   /// halves it); both sides sensing: the seed's (sum of F_act) / 2.
   bool side_estimate = true;
-  /// The levers at each pad's centre of pressure (a distributed pad locates
-  /// its contacts) instead of the pad centre (computed by the caller).
+  /// The levers at the contacts each finger senses (the Jacobian transpose
+  /// at them; a distributed pad locates its contacts) instead of the pad
+  /// centre (computed by the caller).
   bool centre_of_pressure = true;
+  /// One force loop per finger: from its contact on, finger i's force is
+  /// F_i = S_i + kp (S_i - F_act_i) + ki integral(S_i - F_act_i) (capped as
+  /// above) plus the seed's position terms, with S_i its share of f2_des by
+  /// T^T: f2_des / (number of thumbs) for a thumb, f2_des / (number of other
+  /// fingers in contact) for the others; F_act_i the finger's sensed force.
+  /// So every finger in contact reaches its share (Barrett: thumb 5 N, two
+  /// fingers 2.5 N each) instead of one loop on the sum, which lets a
+  /// sensing finger hold the force for one that senses nothing. Off by
+  /// default: it held fewer of the best kinematic grasps (docs/dynamics.md).
+  bool finger_loops = false;
 };
 
 /// What the controller reads in one step.
 struct ControllerInput {
-  double t = 0.0;              ///< time since the closing started (s)
-  Eigen::VectorXd dofs;        ///< DOF values s (rad)
-  Eigen::VectorXd dof_rates;   ///< DOF rates (rad/s)
-  Eigen::VectorXd pad_forces;  ///< filtered normal force of every finger's pad (N)
+  double t = 0.0;             ///< time since the closing started (s)
+  Eigen::VectorXd dofs;       ///< DOF values s (rad)
+  Eigen::VectorXd dof_rates;  ///< DOF rates (rad/s)
+  /// Filtered sensed normal force of every finger (N): its pad's, plus with
+  /// the graspx sensing addition the finger's contacts off the pad
+  /// (DynamicOptions::link_force).
+  Eigen::VectorXd pad_forces;
   /// fingers x DOFs: the rate of each pad along its normal per DOF rate
   /// (m/rad); a finger force F needs the DOF torque lever * F.
   Eigen::MatrixXd levers;
@@ -147,13 +164,17 @@ class GraspController {
   struct FingerState {
     double rate_prev = 0.0, accel = 0.0, peak_rate = 0.0, stall_time = 0.0;
     double t_contact = -1.0;
-    double rel_start = 0.0;  ///< stability offset at the first contact
+    double rel_start = 0.0;       ///< stability offset at the first contact
+    double force_integral = 0.0;  ///< finger_loops: integral of the finger's force error (N s)
   };
   void DetectContacts(const ControllerInput& in, double dt);
   double MeasuredGraspForce(const Eigen::VectorXd& pad_forces) const;
   /// f2 from the force error e2 (N), the reference f2_des (N), step dt (s).
   double ForceCommand(double e2, double f2_des, double dt);
   Eigen::VectorXd FingerForces(const ControllerInput& in, double dt, ControllerOutput* out);
+  /// finger_loops: replaces each finger's share of f2 in *F by its own loop.
+  void FingerForceLoops(const ControllerInput& in, double f2_des, double f2, double dt,
+                        Eigen::VectorXd* F);
   double Closure(int finger, const Eigen::VectorXd& s) const;
 
   const hands::HandModel& hand_;

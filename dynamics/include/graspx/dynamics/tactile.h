@@ -60,6 +60,18 @@ Eigen::Vector3d PadPressureCentre(const hands::TactileSensor& sensor, int link,
                                   const std::vector<HandContact>& contacts,
                                   const PadRegion& region = {});
 
+/// The contacts a finger senses, each with the normal force it contributes:
+/// those that fall on its pad (OnPad; force normal_force * |n . z_S|,
+/// normal replaced by the pad's z_S, the direction the pad measures), and
+/// the contacts on `links` (the finger's other links, and its pad link off
+/// the pad) with their whole normal force. With `links` empty: the pad's
+/// only, and their sum is PadForce.
+std::vector<HandContact> SensedContacts(const hands::TactileSensor& sensor, int pad_link,
+                                        const Eigen::Isometry3d& X_WL,
+                                        const std::vector<int>& links,
+                                        const std::vector<HandContact>& contacts,
+                                        const PadRegion& region = {});
+
 /// First-order low-pass filter F += dt / (tau + dt) (F_raw - F), F(0) = 0.
 class LowPassFilter {
  public:
