@@ -24,7 +24,11 @@ using nlohmann::json;
 // Runs one SQL statement returning one integer.
 long long SqlInt(const std::string& db, const std::string& sql) {
   sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  // Read-write (it writes nothing): after a SIGKILL the database may carry a
+  // hot rollback journal, which only a connection that may write can roll
+  // back; a read-only one gets SQLITE_READONLY (graspx's own read-only open
+  // rolls it back first, database/).
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
   EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
   long long v = -1;
@@ -36,7 +40,11 @@ long long SqlInt(const std::string& db, const std::string& sql) {
 
 std::string SqlText(const std::string& db, const std::string& sql) {
   sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  // Read-write (it writes nothing): after a SIGKILL the database may carry a
+  // hot rollback journal, which only a connection that may write can roll
+  // back; a read-only one gets SQLITE_READONLY (graspx's own read-only open
+  // rolls it back first, database/).
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
   EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
   std::string out;
