@@ -40,6 +40,7 @@ add_subdirectory(hands)
 add_subdirectory(planner)
 add_subdirectory(dynamics)
 add_subdirectory(database)
+add_subdirectory(experience)
 add_subdirectory(cli)
 graspx_add_umbrella()
 

@@ -4,8 +4,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE benchmark::benchmark graspx::objects graspx::hands
-                        graspx::planner graspx::dynamics graspx::database graspx_cli)
+  target_link_libraries(${name} PRIVATE benchmark::benchmark graspx::experience)
   if(name STREQUAL "fcl_distance_bench")
     target_link_libraries(${name} PRIVATE fcl)  # FCL itself, against graspx's GJK
   endif()

@@ -25,8 +25,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "graspx/cli/experience.h"
 #include "graspx/database/experience_db.h"
+#include "graspx/experience/record.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
@@ -67,7 +67,7 @@ void EnsureDatabase() {
         const planner::Approach a = grid.at(i);
         // Stored exactly as `graspx build` stores a grasp.
         records[i] =
-            cli::ToRecord(sim.Simulate(grasp, a), a, object, hand, kGrasp, "kinematic", 0.0);
+            experience::ToRecord(sim.Simulate(grasp, a), a, object, hand, kGrasp, "kinematic", 0.0);
       }
     });
   }

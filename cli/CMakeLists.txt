@@ -6,14 +6,9 @@ list(FILTER cli_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(graspx_cli OBJECT ${cli_sources})
 target_include_directories(graspx_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(graspx_cli PUBLIC
-  graspx::core graspx::objects graspx::hands graspx::planner graspx::dynamics graspx::database
-  CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+  graspx::experience CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(graspx_cli PRIVATE ${GRASPX_WARNINGS})
 target_compile_definitions(graspx_cli PRIVATE GRASPX_VERSION="${PROJECT_VERSION}")
-if(MPI_C_FOUND)
-  target_link_libraries(graspx_cli PUBLIC MPI::MPI_C)
-  target_compile_definitions(graspx_cli PUBLIC GRASPX_HAVE_MPI=1)
-endif()
 add_library(graspx::cli ALIAS graspx_cli)
 
 add_executable(graspx src/main.cpp)

@@ -1,7 +1,6 @@
 // graspx export --db FILE [--format csv|json] [--output FILE]: dump table `grasps`.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -12,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "graspx/cli/command.h"
+#include "graspx/core/atomic_file.h"
+#include "graspx/core/input_error.h"
 #include "graspx/database/experience_db.h"
 #include "graspx/database/export.h"
 
@@ -54,7 +55,7 @@ graspx::cli::Runner SetupExport(CLI::App& app) {
                          ? (args->json ? db::ExportFormat::kJson : db::ExportFormat::kCsv)
                          : db::ParseExportFormat(args->format);
     if (args->json && options.format != db::ExportFormat::kJson) {
-      throw std::invalid_argument("--json conflicts with --format " + args->format);
+      throw graspx::core::InputError("--json conflicts with --format " + args->format);
     }
     options.filter.object = Opt(args->object);
     options.filter.model = Opt(args->model);
@@ -75,25 +76,15 @@ graspx::cli::Runner SetupExport(CLI::App& app) {
       }
       return 0;
     }
-    // Write next to the target and rename, so a failed export leaves no
-    // half-written file.
-    const std::filesystem::path target = args->output;
-    const std::filesystem::path tmp = target.string() + ".tmp";
+    // A failed export leaves no half-written file (and an existing one as it was).
     long long rows = 0;
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::invalid_argument("--output '" + args->output + "': cannot write file");
-      try {
+    try {
+      graspx::core::WriteFileAtomically(args->output, [&](std::ostream& out) {
         rows = db::ExportGrasps(database, out, options);
-        out.close();
-        if (!out) throw std::runtime_error("export: write to '" + tmp.string() + "' failed");
-      } catch (...) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw;
-      }
+      });
+    } catch (const graspx::core::InputError& e) {
+      throw e.WithContext("--output");
     }
-    std::filesystem::rename(tmp, target);
     const char* format = options.format == db::ExportFormat::kCsv ? "csv" : "json";
     if (args->json) {
       graspx::cli::PrintJson(

@@ -1,27 +1,27 @@
 // GraspLog CSV output.
 #include <cstdio>
-#include <fstream>
-#include <stdexcept>
+#include <ostream>
 #include <string>
 
+#include "graspx/core/atomic_file.h"
+#include "graspx/core/input_error.h"
 #include "graspx/dynamics/grasp_log.h"
 
 namespace graspx::dynamics {
+namespace {
 
-void GraspLog::WriteCsv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::invalid_argument("--log: cannot write file '" + path + "'");
+void WriteRows(const GraspLog& log, std::ostream& out) {
   out << "t,phase,grasp_force,grasp_force_des,x2,x3,x4";
-  for (const auto& n : joint_names) out << ",q_" << n;
-  for (const auto& n : dof_names) out << ",tau_" << n;
-  for (const auto& n : sensor_names) out << ",force_" << n;
+  for (const auto& n : log.joint_names) out << ",q_" << n;
+  for (const auto& n : log.dof_names) out << ",tau_" << n;
+  for (const auto& n : log.sensor_names) out << ",force_" << n;
   out << '\n';
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, ",%.9g", v);
     out << buf;
   };
-  for (const auto& r : rows) {
+  for (const auto& r : log.rows) {
     std::snprintf(buf, sizeof buf, "%.6f,%d", r.t, r.phase);
     out << buf;
     num(r.grasp_force);
@@ -34,8 +34,16 @@ void GraspLog::WriteCsv(const std::string& path) const {
     for (int i = 0; i < r.tactile.size(); ++i) num(r.tactile(i));
     out << '\n';
   }
-  out.flush();
-  if (!out) throw std::invalid_argument("--log: error writing file '" + path + "'");
+}
+
+}  // namespace
+
+void GraspLog::WriteCsv(const std::string& path) const {
+  try {
+    core::WriteFileAtomically(path, [&](std::ostream& out) { WriteRows(*this, out); });
+  } catch (const core::InputError& e) {
+    throw e.WithContext("--log");
+  }
 }
 
 }  // namespace graspx::dynamics

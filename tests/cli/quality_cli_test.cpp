@@ -149,7 +149,7 @@ TEST(QualityCli, InvalidInputExitsTwoNamingTheField) {
   expect_error(R"({"sets": [3]})", "sets[0]");
   expect_error(R"({"mu": 0.5})", "contacts");
   expect_error(R"({"contacts": [)" + ok + "]}", "mu");
-  expect_error("{\"mu\": 0.5, \"contacts\": [", "invalid JSON");
+  expect_error("{\"mu\": 0.5, \"contacts\": [", "malformed JSON");
   expect_error(R"({"mu": 0.5, "contacts": [)" + ok + "]}", "--metrics", "--metrics bogus");
   expect_error(R"({"mu": 0.5, "contacts": [)" + ok + "]}", "--method", "--method exact");
   const auto missing = RunGraspx("quality --input /nonexistent/q.json --json");

@@ -344,7 +344,7 @@ TEST_F(QueryCli, BadInputIsExitTwo) {
   ExpectUsageError(Query(s), "grasp");
   s = Scene(0.6, 0, 0);
   s["objects"].push_back({{"name", "mug"}, {"pose", {0, 0}}});
-  ExpectUsageError(Query(s), "objects[1].pose: expected 3 numbers");
+  ExpectUsageError(Query(s), "objects[1].pose: expected 3 finite numbers, got [0,0]");
   s = Scene(0.6, 0, 0);
   s["obstacles"] = json::array({{{"box", {0.1, -1, 0.1}}, {"position", {0, 0, 0}}}});
   ExpectUsageError(Query(s), "obstacles[0].box");

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
@@ -353,7 +354,7 @@ TEST(ExecuteGrasp, LogCsvHasTheSeedFigure12Columns) {
   while (std::fgets(line, sizeof line, f)) ++lines;
   std::fclose(f);
   EXPECT_EQ(lines, static_cast<int>(r.log.rows.size()));
-  EXPECT_THROW(r.log.WriteCsv("/nonexistent-dir/x.csv"), std::invalid_argument);
+  EXPECT_INPUT_ERROR(r.log.WriteCsv("/nonexistent-dir/x.csv"), "--log", "/nonexistent-dir/x.csv");
 }
 
 TEST(ExecuteGrasp, RobonautWrapRuns) {

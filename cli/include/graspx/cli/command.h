@@ -7,10 +7,10 @@
 /// file. A command's setup function declares its flags on the CLI11
 /// sub-command and returns the function that runs it.
 ///
-/// Error convention (interface.md): a command reports bad input by throwing
-/// std::invalid_argument whose message names the file, field or value at fault;
-/// `main` prints it as `graspx: error: <message>` and exits 2. Any other
-/// exception is an internal failure (exit 1).
+/// Error convention (interface.md): bad input is a core::InputError (thrown
+/// by the libraries or by a command) whose message names the file, field or
+/// value at fault; `main` prints it as `graspx: error: <message>` and exits 2.
+/// Any other exception is an internal failure (exit 1).
 
 #include <functional>
 #include <string>
@@ -57,5 +57,6 @@ bool StderrIsTerminal();
 #define GRASPX_CONCAT_INNER(a, b) a##b
 #define GRASPX_CONCAT(a, b) GRASPX_CONCAT_INNER(a, b)
 /// GRASPX_REGISTER_COMMAND("name", "one-line help", setup_function)
-#define GRASPX_REGISTER_COMMAND(name, help, setup) \
-  static const ::graspx::cli::Registrar GRASPX_CONCAT(graspx_registrar_, __LINE__)(name, help, setup)
+#define GRASPX_REGISTER_COMMAND(name, help, setup)                                             \
+  static const ::graspx::cli::Registrar GRASPX_CONCAT(graspx_registrar_, __LINE__)(name, help, \
+                                                                                   setup)

@@ -31,7 +31,8 @@ struct GraspLog {
   /// Writes a CSV file: t, phase, grasp_force, grasp_force_des, x2, x3, x4,
   /// one column per joint (q_<joint>), per DOF torque (tau_<dof>) and per
   /// tactile sensor (force_<sensor>).
-  /// @throws std::invalid_argument naming the file when it cannot be written.
+  /// Written atomically (core::WriteFileAtomically: complete or not there).
+  /// @throws core::InputError "--log: <path>: ..." when it cannot be written.
   void WriteCsv(const std::string& path) const;
 };
 

@@ -1,10 +1,10 @@
-#include "graspx/cli/experience.h"
+#include "graspx/experience/record.h"
 
 #include <cmath>
 
-#include "graspx/cli/common.h"
+#include "graspx/experience/json_fields.h"
 
-namespace graspx::cli {
+namespace graspx::experience {
 
 database::GraspRecord ToRecord(const planner::GraspOutcome& outcome,
                                const planner::Approach& approach, const objects::Object& object,
@@ -75,4 +75,4 @@ nlohmann::json OutcomeJson(const planner::GraspOutcome& outcome, const hands::Ha
   return doc;
 }
 
-}  // namespace graspx::cli
+}  // namespace graspx::experience

@@ -1,0 +1,132 @@
+#include "build_plan.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "graspx/dynamics/execute.h"
+#include "graspx/experience/inputs.h"
+#include "graspx/experience/record.h"
+#include "graspx/hands/library.h"
+
+namespace graspx::experience::internal {
+namespace {
+
+planner::SimulationOptions SimulationOptionsOf(const BuildRequest& request) {
+  planner::SimulationOptions so;
+  so.contact_tolerance = request.tolerance;
+  so.cone_edges = request.cone_edges;
+  // "auto": epsilon_l1 for power grasps (their metric), both for precision
+  // grasps (ranked by volume_l1); volume_l1 of power grasps is then NULL.
+  if (request.metrics == "auto") {
+    so.power_metrics = planner::Metrics::kEpsilon;
+  } else if (request.metrics == "epsilon_l1") {
+    so.power_metrics = so.precision_metrics = planner::Metrics::kEpsilon;
+  }
+  return so;
+}
+
+std::vector<hands::GraspType> GraspTypes(const hands::HandModel& hand, const std::string& grasp) {
+  if (grasp == "all") return hand.grasp_types();
+  return {hand.FindGraspType(grasp)};
+}
+
+}  // namespace
+
+BuildPlan ResolvePlan(const BuildRequest& request, const Reporter& reporter) {
+  BuildPlan plan;
+  plan.options = SimulationOptionsOf(request);
+  plan.cone_edges = request.cone_edges;
+  plan.metrics = request.metrics;
+  plan.dynamic = request.dynamic;
+  plan.controller = request.controller;
+  plan.mode = request.dynamic ? "dynamic" : "kinematic";
+  for (const BuildJob& j : request.jobs) {
+    auto job = std::make_unique<PlanJob>(PlanJob{LoadObject({j.object, j.model, j.units}, reporter),
+                                                 hands::LoadHand(j.hand), nullptr});
+    for (const hands::GraspType& g : GraspTypes(job->hand, j.grasp)) {
+      const bool precision = g.kind == hands::GraspType::Kind::kPrecision;
+      const planner::ApproachGrid grid = j.grid.empty()
+                                             ? planner::ApproachGrid::Default(precision)
+                                             : planner::ApproachGrid::Parse(j.grid, precision);
+      plan.sweeps.push_back({static_cast<int>(plan.jobs.size()), g, grid});
+    }
+    // Checks the friction of every link (unknown materials).
+    job->simulator =
+        std::make_unique<planner::GraspSimulator>(job->object, job->hand, plan.options);
+    plan.jobs.push_back(std::move(job));
+  }
+  return plan;
+}
+
+std::string HashHex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string ObjectHash(const objects::Object& o) {
+  const auto& m = o.surface();
+  std::string bytes(reinterpret_cast<const char*>(m.vertices.data()),
+                    m.vertices.size() * sizeof(Eigen::Vector3d));
+  bytes.append(reinterpret_cast<const char*>(m.triangles.data()),
+               m.triangles.size() * sizeof(Eigen::Vector3i));
+  return HashHex(bytes);
+}
+
+std::string HandHash(const hands::HandModel& hand) {
+  std::string bytes;
+  for (const auto& j : hand.joints()) {
+    bytes += j.name + std::to_string(j.lower) + std::to_string(j.upper);
+    for (int i = 0; i < 3; ++i) bytes += std::to_string(j.X_PJ.translation()(i));
+  }
+  return HashHex(bytes);
+}
+
+std::string PlanFingerprint(const BuildPlan& plan) {
+  std::string bytes = plan.mode + "|" + plan.controller + "|" + plan.metrics + "|" +
+                      std::to_string(plan.cone_edges) + "|" +
+                      std::to_string(plan.options.contact_tolerance);
+  for (const auto& job : plan.jobs) {
+    bytes += "|" + job->object.name() + "/" + job->object.model() + "/" + ObjectHash(job->object) +
+             "/" + job->hand.name() + "/" + HandHash(job->hand);
+  }
+  for (const Sweep& s : plan.sweeps) {
+    bytes += "|" + std::to_string(s.job) + "/" + s.grasp.name + "/" + s.grid.ToString();
+  }
+  return HashHex(bytes);
+}
+
+database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& sweep, int index) {
+  const PlanJob& job = plan.job(sweep);
+  const planner::Approach approach = sweep.grid.at(index);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (!plan.dynamic) {
+    const planner::GraspOutcome out = job.simulator->Simulate(sweep.grasp, approach);
+    return ToRecord(out, approach, job.object, job.hand, sweep.grasp.name, plan.mode, seconds());
+  }
+  // Executed dynamically from the approach's pre-grasp pose.
+  const Eigen::Isometry3d X_OH_start = job.simulator->PregraspPose(sweep.grasp, approach);
+  dynamics::DynamicOptions dopt;
+  dopt.cone_edges = plan.cone_edges;
+  dopt.controller = dynamics::ParseControlLaw(plan.controller);
+  const bool precision = sweep.grasp.kind == hands::GraspType::Kind::kPrecision;
+  dopt.metrics = precision ? plan.options.precision_metrics : plan.options.power_metrics;
+  const dynamics::DynamicOutcome dyn =
+      dynamics::ExecuteGrasp(*job.simulator, sweep.grasp, X_OH_start, approach.retract, dopt);
+  const double s = seconds();
+  database::GraspRecord r =
+      ToRecord(dynamics::ToGraspOutcome(dyn, X_OH_start, dopt.metrics), approach, job.object,
+               job.hand, sweep.grasp.name, plan.mode, s);
+  r.extra_json = dynamics::DynamicExtraJson(dyn, dopt.lift_test);
+  return r;
+}
+
+}  // namespace graspx::experience::internal

@@ -1,0 +1,42 @@
+#include "graspx/experience/inputs.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "graspx/core/input_error.h"
+#include "graspx/objects/library.h"
+
+namespace graspx::experience {
+
+double UnitsScale(const std::string& units) {
+  if (units == "m") return 1.0;
+  if (units == "mm") return 0.001;
+  throw core::InputError("--units: expected m or mm, got '" + units + "'");
+}
+
+objects::Object LoadObject(const ObjectArg& arg, const Reporter& reporter) {
+  objects::Object o = objects::LoadObject(arg.object, arg.model, UnitsScale(arg.units));
+  for (const auto& w : o.warnings()) reporter.Warn(w);
+  return o;
+}
+
+dynamics::ControlLaw CheckController(const std::string& controller, bool dynamic) {
+  if (controller != "seed" && controller != "graspx") {
+    throw core::InputError("--controller '" + controller + "': must be seed or graspx");
+  }
+  if (controller != "graspx" && !dynamic) throw core::InputError("--controller needs --dynamic");
+  return dynamics::ParseControlLaw(controller);
+}
+
+int ResolveThreads(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+void CheckThreads(int threads) {
+  if (threads < 0 || threads > 1024) {
+    throw core::InputError("--threads " + std::to_string(threads) + ": must be in 0..1024");
+  }
+}
+
+}  // namespace graspx::experience

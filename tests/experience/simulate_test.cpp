@@ -1,0 +1,111 @@
+// The simulate use case against the planner's simulator, its document, the
+// mesh export and the checks of its request.
+#include "graspx/experience/simulate.h"
+
+#include <gtest/gtest.h>
+
+#include "../test_util.h"
+#include "graspx/hands/library.h"
+#include "graspx/objects/library.h"
+#include "graspx/planner/scene.h"
+
+namespace graspx::experience {
+namespace {
+
+SimulateRequest Side() {
+  SimulateRequest r;
+  r.object = {"rice_box", "primitive", "m"};
+  r.hand = "barrett";
+  r.grasp = "wrap";
+  r.approach = {1.5707963267948966, 0, 0};
+  r.pose = {0.5, 0.1, 0.3};
+  return r;
+}
+
+TEST(Simulate, IsThePlannersSimulationPlacedOnTheTable) {
+  const SimulateResult r = Simulate(Side());
+  const objects::Object object = objects::LoadObject("rice_box", "primitive");
+  const hands::HandModel& hand = hands::BuiltinHand("barrett");
+  const planner::GraspSimulator sim(object, hand);
+  planner::Approach a;
+  a.theta = 1.5707963267948966;
+  const planner::GraspOutcome direct = sim.Simulate(hand.FindGraspType("wrap"), a);
+  EXPECT_EQ(r.outcome.status, direct.status);
+  EXPECT_EQ(r.outcome.quality.epsilon_l1, direct.quality.epsilon_l1);
+  const nlohmann::json doc = ToJson(r);
+  EXPECT_EQ(doc["status"], planner::StatusName(direct.status));
+  EXPECT_EQ(doc["mode"], "kinematic");
+  EXPECT_EQ(doc["contacts"].size(), direct.contacts.size());
+  // hand_pose is the palm frame in the world: X_WO * X_OH * X_HP.
+  const Eigen::Isometry3d X_WP =
+      planner::PlanarObjectPose(0.5, 0.1, 0.3, 0.0) * direct.X_OH * hand.X_HP();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(doc["hand_pose"]["position"][i].get<double>(), X_WP.translation()[i], 1e-12);
+  }
+  EXPECT_FALSE(doc.contains("sim_time"));
+}
+
+TEST(Simulate, PowerGraspsIgnoreTheRetractWithAWarning) {
+  SimulateRequest q = Side();
+  q.approach.push_back(0.01);
+  std::vector<std::string> warnings;
+  Reporter reporter;
+  reporter.warn = [&](const std::string& w) { warnings.push_back(w); };
+  const SimulateResult r = Simulate(q, reporter);
+  EXPECT_EQ(r.approach.retract, 0.0);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("retract"), std::string::npos);
+}
+
+TEST(Simulate, ExportsTheSceneAtomically) {
+  test::ScratchDir dir;
+  SimulateRequest q = Side();
+  q.export_path = (dir / "scene.obj").string();
+  Simulate(q);
+  EXPECT_GT(std::filesystem::file_size(dir / "scene.obj"), 1000u);
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".graspx_tmp"), std::string::npos);
+  }
+  q.export_path = (dir / "scene.docx").string();
+  EXPECT_INPUT_ERROR(Simulate(q), "--export", "unsupported format");
+  q.export_path = (dir / "missing" / "scene.ply").string();
+  EXPECT_INPUT_ERROR(Simulate(q), "--export", "does not exist");
+}
+
+TEST(Simulate, BadRequestsNameTheFlag) {
+  struct Case {
+    std::function<void(SimulateRequest*)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](SimulateRequest* r) {
+         r->approach = {1, 2};
+       },
+       "--approach"},
+      {[](SimulateRequest* r) {
+         r->approach = {1, NAN, 0};
+       },
+       "--approach"},
+      {[](SimulateRequest* r) {
+         r->grasp = "precision_disc";
+         r->approach = {0, 0, 0, -0.1};
+       },
+       "retract D must be >= 0"},
+      {[](SimulateRequest* r) { r->grasp = "nope"; }, "nope"},
+      {[](SimulateRequest* r) { r->log_path = "x.csv"; }, "--log needs --dynamic"},
+      {[](SimulateRequest* r) { r->lift = true; }, "--lift needs --dynamic"},
+      {[](SimulateRequest* r) { r->force = 0; }, "--force"},
+      {[](SimulateRequest* r) { r->tolerance = 1; }, "--tolerance"},
+      {[](SimulateRequest* r) { r->cone_edges = 100; }, "--cone-edges"},
+      {[](SimulateRequest* r) { r->pose[1] = INFINITY; }, "--pose"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.message);
+    SimulateRequest q = Side();
+    c.edit(&q);
+    EXPECT_INPUT_ERROR(Simulate(q), c.message);
+  }
+}
+
+}  // namespace
+}  // namespace graspx::experience
