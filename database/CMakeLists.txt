@@ -1,3 +1,3 @@
 graspx_add_library(database
-  DEPS Eigen3::Eigen
+  DEPS graspx::core Eigen3::Eigen
   PRIVATE_DEPS SQLite::SQLite3 nlohmann_json::nlohmann_json)

@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "graspx/cli/command.h"
 #include "graspx/core/input_error.h"
@@ -58,12 +57,8 @@ int main(int argc, char** argv) {
       if (it != runners.end()) return it->second();
     }
     return Error("no command given (see graspx --help)", 2);
-  } catch (const graspx::core::InputError& e) {
+  } catch (const graspx::core::InputError& e) {  // user input at fault
     return Error(e.what(), 2);
-  } catch (const std::invalid_argument& e) {  // until every library throws InputError
-    return Error(e.what(), 2);
-  } catch (const nlohmann::json::exception& e) {
-    return Error(std::string("invalid JSON: ") + e.what(), 2);
   } catch (const std::bad_alloc&) {
     return Error("out of memory", 1);
   } catch (const std::exception& e) {

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspx/core/input_error.h"
 #include "sqlite_util.h"
 
 namespace graspx::database {
@@ -503,19 +504,17 @@ HeaderInfo ReadHeader(ExperienceDb::Impl& impl) {
     sqlite3_finalize(stmt);
     if (rc != SQLITE_OK && rc != SQLITE_DONE) {
       if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) {
-        throw std::invalid_argument(Quoted(impl.path) +
-                                    " is not a graspx experience database: not an SQLite "
-                                    "database (" +
-                                    msg + ")");
+        throw core::InputError(Quoted(impl.path) +
+                               " is not a graspx experience database: not an SQLite "
+                               "database (" +
+                               msg + ")");
       }
       if (sqlite3_extended_errcode(impl.db) == SQLITE_READONLY_ROLLBACK) {
-        throw std::invalid_argument("experience database " + Quoted(impl.path) +
-                                    " has the journal of an interrupted write (" +
-                                    impl.path.string() +
-                                    "-journal) and cannot be recovered without write access");
+        throw core::InputError("experience database " + Quoted(impl.path) +
+                               " has the journal of an interrupted write (" + impl.path.string() +
+                               "-journal) and cannot be recovered without write access");
       }
-      throw std::invalid_argument("cannot read experience database " + Quoted(impl.path) + ": " +
-                                  msg);
+      throw core::InputError("cannot read experience database " + Quoted(impl.path) + ": " + msg);
     }
     return value;
   };
@@ -573,15 +572,15 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
   if (h.application_id != kApplicationId) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "0x%08llx", static_cast<unsigned long long>(h.application_id));
-    throw std::invalid_argument(Quoted(impl.path) +
-                                " is not a graspx experience database: an SQLite database of "
-                                "another application (application_id " +
-                                buf + ")");
+    throw core::InputError(Quoted(impl.path) +
+                           " is not a graspx experience database: an SQLite database of "
+                           "another application (application_id " +
+                           buf + ")");
   }
   if (h.user_version != kSchemaVersion) {
-    throw std::invalid_argument("experience database " + Quoted(impl.path) +
-                                " has schema version " + std::to_string(h.user_version) +
-                                "; this graspx reads version " + std::to_string(kSchemaVersion));
+    throw core::InputError("experience database " + Quoted(impl.path) + " has schema version " +
+                           std::to_string(h.user_version) + "; this graspx reads version " +
+                           std::to_string(kSchemaVersion));
   }
   // The meta table must agree with the header.
   sqlite3_stmt* stmt = nullptr;
@@ -594,8 +593,8 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
   }
   sqlite3_finalize(stmt);
   if (version != std::to_string(kSchemaVersion)) {
-    throw std::invalid_argument("experience database " + Quoted(impl.path) +
-                                ": table meta is missing or disagrees with the schema version");
+    throw core::InputError("experience database " + Quoted(impl.path) +
+                           ": table meta is missing or disagrees with the schema version");
   }
   // Every table of the schema must be there (a file whose header is right
   // but whose tables were dropped is not a database of this schema).
@@ -632,10 +631,10 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
   std::error_code ec;
   const bool exists = fs::exists(path, ec);
   if (!exists && mode == OpenMode::kReadOnly) {
-    throw std::invalid_argument("experience database " + Quoted(path) + ": no such file");
+    throw core::InputError("experience database " + Quoted(path) + ": no such file");
   }
   if (exists && fs::is_directory(path, ec)) {
-    throw std::invalid_argument("experience database " + Quoted(path) + " is a directory");
+    throw core::InputError("experience database " + Quoted(path) + " is a directory");
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -645,11 +644,11 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
       impl->read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (sqlite3_open_v2(path.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
     const std::string msg = impl->db ? sqlite3_errmsg(impl->db) : "out of memory";
-    throw std::invalid_argument("cannot open experience database " + Quoted(path) + ": " + msg);
+    throw core::InputError("cannot open experience database " + Quoted(path) + ": " + msg);
   }
   if (!impl->read_only && sqlite3_db_readonly(impl->db, "main") == 1) {
-    throw std::invalid_argument("experience database " + Quoted(path) +
-                                " is not writable (permission denied)");
+    throw core::InputError("experience database " + Quoted(path) +
+                           " is not writable (permission denied)");
   }
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_busy_timeout(impl->db, 30000);
@@ -657,8 +656,8 @@ ExperienceDb ExperienceDb::Open(const std::filesystem::path& path, OpenMode mode
   HeaderInfo h = ReadHeader(*impl);
   if (h.application_id == 0 && h.user_version == 0 && h.tables == 0) {
     if (impl->read_only) {
-      throw std::invalid_argument(Quoted(path) +
-                                  " is not a graspx experience database: an empty SQLite file");
+      throw core::InputError(Quoted(path) +
+                             " is not a graspx experience database: an empty SQLite file");
     }
     // A new database: create the schema (re-checked inside the write lock, in
     // case another process created it meanwhile).
@@ -962,8 +961,7 @@ std::vector<int> ExperienceDb::MergeFrom(const std::vector<std::filesystem::path
   for (const auto& other : others) {
     std::error_code ec;
     if (std::filesystem::exists(other, ec) && std::filesystem::equivalent(other, impl_->path, ec)) {
-      throw std::invalid_argument("merge input " + Quoted(other) +
-                                  " is the output database itself");
+      throw core::InputError("merge input " + Quoted(other) + " is the output database itself");
     }
     sources.push_back(Open(other, OpenMode::kReadOnly));
   }

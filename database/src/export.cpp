@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspx/core/input_error.h"
+
 namespace graspx::database {
 
 namespace {
@@ -68,8 +70,7 @@ ExportFormat ParseExportFormat(std::string_view text) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (lower == "csv") return ExportFormat::kCsv;
   if (lower == "json") return ExportFormat::kJson;
-  throw std::invalid_argument("--format: expected 'csv' or 'json', got '" + std::string(text) +
-                              "'");
+  throw core::InputError("--format: expected 'csv' or 'json', got '" + std::string(text) + "'");
 }
 
 const std::vector<std::string>& ExportColumns() {

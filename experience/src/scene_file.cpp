@@ -53,8 +53,6 @@ void ReadObject(const JsonField& o, const fs::path& base_dir, const Reporter& re
       return LoadObject(arg, reporter);
     } catch (const InputError& e) {
       throw e.WithContext(o.where());
-    } catch (const std::invalid_argument& e) {  // mesh loading, until it throws InputError
-      o.Fail(e.what());
     }
   }();
   out->models.push_back(object.model());

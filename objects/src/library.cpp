@@ -94,7 +94,8 @@ Eigen::Vector3d SizeVector(const JsonField& j, geometry::ShapeKind kind, double 
   if (kind == geometry::ShapeKind::kSphere && (s.y() != s.x() || s.z() != s.x())) {
     size.Fail("a sphere's size must be (r, r, r)");
   }
-  if ((kind == geometry::ShapeKind::kCylinder || kind == geometry::ShapeKind::kCapsule) && s.y() != s.x()) {
+  if ((kind == geometry::ShapeKind::kCylinder || kind == geometry::ShapeKind::kCapsule) &&
+      s.y() != s.x()) {
     size.Fail("expected (radius, radius, length)");
   }
   if (kind == geometry::ShapeKind::kTube && !(s.y() < s.x())) {
@@ -197,13 +198,22 @@ Object LoadMeshObject(const fs::path& path, double scale_to_m, const std::string
     throw InputError("mesh file '" + path.string() + "': unknown model '" + model +
                      "' (a mesh file has one model: mesh)");
   }
-  MeshLoadReport report;
-  TriangleMesh mesh = LoadMesh(path, scale_to_m, &report);
   Object::Spec spec;
   spec.name = path.stem().string();
   spec.model = "mesh";
   spec.source = path;
-  return Object::FromMesh(mesh, spec, report);
+  MeshLoadReport report;
+  TriangleMesh mesh;
+  try {
+    mesh = LoadMesh(path, scale_to_m, &report);
+  } catch (const std::invalid_argument& e) {  // "mesh file '<path>' ...": the file is at fault
+    throw InputError(e.what());
+  }
+  try {
+    return Object::FromMesh(mesh, spec, report);
+  } catch (const std::invalid_argument& e) {  // not a solid the planner can use
+    throw InputError("mesh file '" + path.string() + "': " + e.what());
+  }
 }
 
 }  // namespace

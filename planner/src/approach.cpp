@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "graspx/core/input_error.h"
+
 namespace graspx::planner {
 
 ApproachGrid ApproachGrid::Default(bool precision) {
@@ -28,19 +30,19 @@ ApproachGrid ApproachGrid::Parse(const std::string& spec, bool precision) {
   while (std::getline(ss, token, 'x')) {
     if (token.empty() || token.size() > 4 ||
         token.find_first_not_of("0123456789") != std::string::npos) {
-      throw std::invalid_argument("--grid '" + spec +
-                                  "': expected AxBxC or AxBxCxD with positive integers");
+      throw core::InputError("--grid '" + spec +
+                             "': expected AxBxC or AxBxCxD with positive integers");
     }
     parts.push_back(std::stoi(token));
   }
   if (!spec.empty() && spec.back() == 'x') parts.clear();
   if (parts.size() != 3 && parts.size() != 4) {
-    throw std::invalid_argument("--grid '" + spec +
-                                "': expected AxBxC or AxBxCxD with positive integers");
+    throw core::InputError("--grid '" + spec +
+                           "': expected AxBxC or AxBxCxD with positive integers");
   }
   for (int n : parts) {
     if (n < 1 || n > 1000) {
-      throw std::invalid_argument("--grid '" + spec + "': every count must be in 1..1000");
+      throw core::InputError("--grid '" + spec + "': every count must be in 1..1000");
     }
   }
   ApproachGrid grid = Default(precision);

@@ -4,6 +4,8 @@
 #include <array>
 #include <stdexcept>
 
+#include "graspx/core/input_error.h"
+
 namespace graspx::planner {
 namespace {
 
@@ -28,7 +30,7 @@ int Index(const std::string& name) {
   if (it == names.end()) {
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown material '" + name + "' (known: " + known + ")");
+    throw core::InputError("unknown material '" + name + "' (known: " + known + ")");
   }
   return static_cast<int>(it - names.begin());
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graspx/core/input_error.h"
 #include "graspx/geometry/contact_region.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
@@ -59,9 +60,8 @@ SimModel::SimModel(const objects::Object& obj, const hands::HandModel& h,
   auto friction = [&](const std::string& material, const std::string& where) {
     try {
       return FrictionCoefficient(object.material(), material);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("object '" + object.name() + "' and hand '" + hand.name() +
-                                  "' " + where + ": " + e.what());
+    } catch (const core::InputError& e) {  // a material of the object's or the hand's file
+      throw e.WithContext("object '" + object.name() + "' and hand '" + hand.name() + "' " + where);
     }
   };
   for (int l = 0; l < n_links; ++l) {

@@ -471,7 +471,7 @@ void ExpectInvalid(const std::filesystem::path& path, OpenMode mode, const std::
   try {
     ExperienceDb::Open(path, mode);
     ADD_FAILURE() << "opened " << path;
-  } catch (const std::invalid_argument& e) {
+  } catch (const graspx::core::InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
     EXPECT_NE(msg.find(phrase), std::string::npos) << msg;
@@ -632,10 +632,10 @@ TEST(ExperienceDb, MergeAddsOnlyNewRowsAndFailsAtomically) {
   // the first input is valid.
   WriteFile(dir / "garbage.db", "garbage garbage garbage");
   const auto before = Digest(a_path);
-  EXPECT_THROW(a.MergeFrom(std::vector<std::filesystem::path>{c_path, dir / "garbage.db"}),
-               std::invalid_argument);
-  EXPECT_THROW(a.MergeFrom(dir / "nonexistent.db"), std::invalid_argument);
-  EXPECT_THROW(a.MergeFrom(a_path), std::invalid_argument);
+  EXPECT_INPUT_ERROR(a.MergeFrom(std::vector<std::filesystem::path>{c_path, dir / "garbage.db"}),
+                     "garbage.db", "not a graspx experience database");
+  EXPECT_INPUT_ERROR(a.MergeFrom(dir / "nonexistent.db"), "nonexistent.db", "no such file");
+  EXPECT_INPUT_ERROR(a.MergeFrom(a_path), "is the output database itself");
   EXPECT_EQ(Digest(a_path), before);
   // Several inputs in one call.
   const auto added = a.MergeFrom(std::vector<std::filesystem::path>{c_path, b_path});
@@ -703,7 +703,7 @@ TEST(ExperienceDb, SurvivesKill9DuringInsertsAndResumes) {
       EXPECT_GE(n, last_count);
       EXPECT_TRUE(n % kKillBatch == 0 || n == kKillTotal) << n;
       last_count = n;
-    } catch (const std::invalid_argument& e) {
+    } catch (const graspx::core::InputError& e) {
       // Killed while the schema was being created: the file is empty.
       RawDb raw(path);
       EXPECT_EQ(raw.Scalar("SELECT count(*) FROM sqlite_schema"), 0) << e.what();

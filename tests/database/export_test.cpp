@@ -87,12 +87,7 @@ TEST(Export, CsvFieldQuoting) {
 TEST(Export, ParseFormat) {
   EXPECT_EQ(ParseExportFormat("csv"), ExportFormat::kCsv);
   EXPECT_EQ(ParseExportFormat("JSON"), ExportFormat::kJson);
-  try {
-    ParseExportFormat("xml");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'xml'"), std::string::npos);
-  }
+  EXPECT_INPUT_ERROR(ParseExportFormat("xml"), "--format", "'xml'");
 }
 
 std::map<std::string, std::string> RowMap(const std::vector<std::string>& header,

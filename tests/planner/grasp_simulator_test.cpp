@@ -81,7 +81,7 @@ TEST(ApproachGrid, ParseAcceptsAndRejects) {
   EXPECT_EQ(ApproachGrid::Parse("3x4x5", true).size(), 360);
   EXPECT_EQ(ApproachGrid::Parse("3x4x5x2", true).size(), 120);
   for (const char* bad : {"", "3x4", "3x4x", "ax4x5", "3x0x5", "3x4x5x2x1", "-3x4x5", "3x4x5000"}) {
-    EXPECT_THROW(ApproachGrid::Parse(bad, true), std::invalid_argument) << bad;
+    EXPECT_INPUT_ERROR(ApproachGrid::Parse(bad, true), "--grid", bad);
   }
   EXPECT_EQ(ApproachGrid::Parse("3x4x5x2", false).size(), 60);  // power: no retract
 }

@@ -59,9 +59,10 @@ class ExperienceDb {
   /// kReadOnly open creates and changes no file (a database at rest is in
   /// rollback-journal mode), except that it first rolls back the hot journal
   /// of a writer killed while it switched journal modes, as a writer would.
-  /// @throws std::invalid_argument naming the file when it is missing
-  ///   (kReadOnly), cannot be opened, is not an SQLite database, or is an
-  ///   SQLite database of another application or another schema version.
+  /// @throws core::InputError naming the file when it is missing
+  ///   (kReadOnly), a directory, cannot be opened or written, is not an
+  ///   SQLite database, or is an SQLite database of another application or
+  ///   another schema version (user input at fault: exit 2).
   static ExperienceDb Open(const std::filesystem::path& path, OpenMode mode);
 
   ExperienceDb(ExperienceDb&&) noexcept;
@@ -136,7 +137,7 @@ class ExperienceDb {
   /// not added twice, metadata of existing keys is kept. One transaction: on
   /// failure nothing is changed.
   /// @returns the number of new grasp rows.
-  /// @throws std::invalid_argument when `other` is missing or not a graspx
+  /// @throws core::InputError when `other` is missing or not a graspx
   ///   database of this schema version, or when it is this database's file.
   int MergeFrom(const std::filesystem::path& other);
   /// MergeFrom for several inputs in one transaction: every input is

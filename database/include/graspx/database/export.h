@@ -14,7 +14,7 @@ namespace graspx::database {
 enum class ExportFormat { kCsv, kJson };
 
 /// "csv" or "json" (case-insensitive).
-/// @throws std::invalid_argument naming the value otherwise.
+/// @throws core::InputError naming the value otherwise.
 ExportFormat ParseExportFormat(std::string_view text);
 
 struct ExportOptions {

@@ -65,7 +65,7 @@ struct ApproachGrid {
   /// A three-part spec for a precision grasp keeps the default 6 retracts; a
   /// power grasp uses only the first three parts of a four-part spec (so one
   /// spec serves `--grasp all`).
-  /// @throws std::invalid_argument naming the value for malformed specs,
+  /// @throws core::InputError naming the value ("--grid ...") for malformed specs,
   ///   counts < 1 or > 1000.
   static ApproachGrid Parse(const std::string& spec, bool precision);
 

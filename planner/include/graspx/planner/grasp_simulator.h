@@ -106,8 +106,11 @@ struct SimModel;  // planner/src/sim_model.h
 /// all Simulate calls are const and may run concurrently from many threads).
 class GraspSimulator {
  public:
-  /// @throws std::invalid_argument if the object's material or the options
-  ///   are invalid (tolerance <= 0, cone_edges < 3).
+  /// @throws core::InputError "object '<name>' and hand '<hand>' ...:
+  ///   unknown material ..." when the object's or a link's material has no
+  ///   friction table entry;
+  ///   std::invalid_argument if the options are invalid (tolerance <= 0,
+  ///   cone_edges < 3).
   GraspSimulator(const objects::Object& object, const hands::HandModel& hand,
                  const SimulationOptions& options = {});
   ~GraspSimulator();
