@@ -18,7 +18,8 @@ namespace graspx::experience::internal {
 class OrderedWriter {
  public:
   /// `chunks`: sweep and size of every chunk (by id); `todo`: grid points to
-  /// do per sweep. The database, plan and reporter must outlive the writer.
+  /// do per sweep. The database and the plan must outlive the writer (the
+  /// reporter is copied).
   OrderedWriter(database::ExperienceDb& db, const BuildPlan& plan, const std::vector<Chunk>& chunks,
                 const std::vector<std::vector<int>>& todo, int batch, const Reporter& reporter);
 
@@ -44,7 +45,7 @@ class OrderedWriter {
 
   database::ExperienceDb& db_;
   const BuildPlan& plan_;
-  const Reporter& reporter_;
+  Reporter reporter_;
   int batch_;
   std::vector<int> chunk_sweep_;  ///< sweep of each chunk
   std::vector<int> sweep_end_;    ///< one past the last chunk id of each sweep

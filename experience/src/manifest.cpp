@@ -39,11 +39,17 @@ std::vector<BuildJob> JsonJobs(const std::string& text, const std::string& sourc
   return jobs;
 }
 
+/// The comma-separated cells of a line, trimmed; "a,b," has three cells (the
+/// last one empty).
 std::vector<std::string> CsvCells(const std::string& line) {
   std::vector<std::string> cells;
-  std::stringstream ls(line);
-  std::string cell;
-  while (std::getline(ls, cell, ',')) cells.push_back(Trim(cell));
+  std::size_t start = 0;
+  for (std::size_t comma = line.find(','); comma != std::string::npos;
+       comma = line.find(',', start)) {
+    cells.push_back(Trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+  cells.push_back(Trim(line.substr(start)));
   return cells;
 }
 

@@ -119,6 +119,9 @@ TEST(Build, SecondRunAddsNothing) {
 
 TEST(Build, StopRequestEndsBetweenChunksAndTheRerunCompletes) {
   ScratchDir dir;
+  // Barrett, grid 3x4x2x2: wrap (power) 3 * 4 * 2, two_finger_thumb and
+  // precision_disc (precision) 3 * 4 * 2 * 2 each.
+  const long long total = 3 * 4 * 2 + 2 * (3 * 4 * 2 * 2);
   BuildRequest r = SmallBuild(dir / "stop.db");
   r.threads = 2;
   r.chunk = 1;
@@ -131,14 +134,14 @@ TEST(Build, StopRequestEndsBetweenChunksAndTheRerunCompletes) {
   EXPECT_TRUE(stopped.stopped);
   EXPECT_TRUE(ToJson(stopped)["stopped"].get<bool>());
   EXPECT_GT(stopped.rows, 0);
-  EXPECT_LT(stopped.rows, 72);
+  EXPECT_LT(stopped.rows, total);
   EXPECT_EQ(stopped.rows, stopped.added);
   stop = false;
   const BuildSummary rest = RunBuild(r);
   EXPECT_FALSE(rest.stopped);
   EXPECT_EQ(rest.skipped, stopped.rows);
-  EXPECT_EQ(rest.rows, 72);
-  RunBuild(SmallBuild(dir / "clean.db"));
+  EXPECT_EQ(rest.rows, total);
+  EXPECT_EQ(RunBuild(SmallBuild(dir / "clean.db")).rows, total);
   ExpectSameRows(Rows(dir / "stop.db"), Rows(dir / "clean.db"));
 }
 

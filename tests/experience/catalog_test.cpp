@@ -46,7 +46,9 @@ TEST(Catalog, WarningsGoToTheReporter) {
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("inside out"), std::string::npos) << warnings[0];
   EXPECT_EQ(ToJson(d)["warnings"], nlohmann::json(warnings));
-  EXPECT_NEAR(ToJson(d)["volume"].get<double>(), 1e-3 / 6, 1e-12);
+  // assimp reads the vertices as floats: the edge is 0.1f, not 0.1.
+  const double a = static_cast<float>(0.1);
+  EXPECT_NEAR(ToJson(d)["volume"].get<double>(), a * a * a / 6, 1e-15);
 }
 
 TEST(Catalog, HandsAndMapping) {

@@ -77,13 +77,24 @@ TEST_F(Query, AWallRejectsGraspsAndEveryCandidateIsCountedWithAll) {
   scene["obstacles"] = {{{"box", {0.3, 0.3, 0.02}}, {"position", {0.6, 0.0, 0.3}}}};  // a lid
   QueryRequest q = Request(scene);
   q.all = true;
+  q.top = 1000000;  // every applicable grasp is returned
   const QueryResult r = RunQuery(q);
   EXPECT_TRUE(r.exhaustive);
   EXPECT_EQ(r.considered, r.candidates);
   EXPECT_GT(r.collision, 0);
-  EXPECT_EQ(r.collision + r.out_of_reach + static_cast<long long>(r.grasps.size()), r.candidates);
+  const long long applicable = static_cast<long long>(r.grasps.size());
+  EXPECT_EQ(r.collision + r.out_of_reach + applicable, r.candidates);
   ASSERT_EQ(r.collisions_by_obstacle.size(), 1u);
   EXPECT_EQ(r.collisions_by_obstacle[0].second, r.collision);
+  // With --top 5 and --all: the same exact counts, the five best of them.
+  q.top = 5;
+  const QueryResult five = RunQuery(q);
+  EXPECT_EQ(five.collision, r.collision);
+  EXPECT_EQ(five.considered, r.candidates);
+  ASSERT_EQ(five.grasps.size(), std::min<std::size_t>(5, r.grasps.size()));
+  for (std::size_t i = 0; i < five.grasps.size(); ++i) {
+    EXPECT_EQ(five.grasps[i].record.key, r.grasps[i].record.key);
+  }
 }
 
 TEST_F(Query, ErrorsAndWarnings) {

@@ -13,7 +13,7 @@ namespace graspx::experience {
 namespace {
 
 TEST(Record, KeyMetricsJointsAndContacts) {
-  const objects::Object object = objects::LoadObject("orange", "primitive");
+  const objects::Object object = objects::LoadObject("bottle", "primitive");
   const hands::HandModel& hand = hands::BuiltinHand("barrett");
   planner::SimulationOptions so;
   so.power_metrics = planner::Metrics::kEpsilon;  // volume not computed: NULL
@@ -24,7 +24,7 @@ TEST(Record, KeyMetricsJointsAndContacts) {
     const planner::Approach a = grid.at(i);
     const planner::GraspOutcome out = sim.Simulate(hand.FindGraspType("wrap"), a);
     const database::GraspRecord r = ToRecord(out, a, object, hand, "wrap", "kinematic", 0.25);
-    EXPECT_EQ(r.key.object, "orange");
+    EXPECT_EQ(r.key.object, "bottle");
     EXPECT_EQ(r.key.model, "primitive");
     EXPECT_EQ(r.key.hand, "barrett");
     EXPECT_EQ(r.key.i_theta, a.i_theta);

@@ -107,5 +107,21 @@ TEST(Simulate, BadRequestsNameTheFlag) {
   }
 }
 
+TEST(Simulate, BadObjectFilesAreInputErrors) {
+  test::ScratchDir dir;
+  // An unknown material: the planner's friction table has no entry for it.
+  const std::string wood = (dir / "wood.json").string();
+  test::WriteFile(wood, R"({"name": "block", "material": "unobtainium", "primitives": [
+      {"type": "box", "size": [0.06, 0.06, 0.1], "position": [0, 0, 0.05]}]})");
+  SimulateRequest q = Side();
+  q.object = {wood, "full", "m"};
+  EXPECT_INPUT_ERROR(Simulate(q), "object 'block'", "unknown material 'unobtainium'");
+  // A mesh file that is not a mesh.
+  const std::string broken = (dir / "broken.stl").string();
+  test::WriteFile(broken, "solid nothing\nendsolid nothing\n");
+  q.object = {broken, "full", "m"};
+  EXPECT_INPUT_ERROR(Simulate(q), "broken.stl");
+}
+
 }  // namespace
 }  // namespace graspx::experience
