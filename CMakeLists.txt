@@ -54,3 +54,5 @@ endif()
 if(GRASPX_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+# The Python module, when pybind11 is found (after enable_testing: its pytest run).
+add_subdirectory(python)

@@ -20,6 +20,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
+  pybind11-dev python3-dev python3-pytest python3-numpy
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,7 +6,8 @@
 #  - the installed graspx uses the installed models (a model added to the
 #    prefix is listed; GRASPX_DATA_DIR still overrides);
 #  - examples/consumer configures with find_package(graspx) against the
-#    prefix alone, builds, runs, and agrees with the installed graspx.
+#    prefix alone, builds, runs, and agrees with the installed graspx;
+#  - the installed Python module imports from the prefix and agrees with it.
 # Fails (exit 1) at the first thing that is wrong.
 #   GRASPX_BUILD_DIR=dir   the build to install (default: ./build, built by setup.sh)
 set -euo pipefail
@@ -82,5 +83,12 @@ code=$?
 set -e
 [ "$code" -eq 2 ] && grep -q "no_such_object" "$work/bad.txt" ||
   fail "consumer with an unknown object: exit $code, '$(cat "$work/bad.txt")'"
+
+step "the installed Python module (docs/python.md)"
+module="$(find "$prefix" -name 'graspx.cpython-*.so' | head -n 1)"
+[ -n "$module" ] || fail "no Python module graspx.cpython-*.so under the prefix (pybind11?)"
+(cd "$work" && env -u GRASPX_DATA_DIR PYTHONPATH="$(dirname "$module")" \
+  GRASPX_EXE="$prefix/bin/graspx" /usr/bin/python3 "$here/python/tests/check_installed.py" \
+  ci_probe_box) || fail "the installed Python module (above)"
 
 step "OK"
