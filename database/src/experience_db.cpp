@@ -609,8 +609,8 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
     }
     sqlite3_finalize(stmt);
     if (!found) {
-      throw std::invalid_argument("experience database " + Quoted(impl.path) + ": table " + table +
-                                  " is missing");
+      throw core::InputError("experience database " + Quoted(impl.path) + ": table " + table +
+                             " is missing");
     }
   }
 }

@@ -55,9 +55,8 @@ ApproachGrid ApproachGrid::Parse(const std::string& spec, bool precision) {
   const long long total = static_cast<long long>(grid.n_theta) * grid.n_phi * grid.n_psi *
                           static_cast<long long>(grid.n_retract);
   if (total > kMaxApproaches) {
-    throw std::invalid_argument("--grid '" + spec + "': " + std::to_string(total) +
-                                " approaches; a sweep has at most " +
-                                std::to_string(kMaxApproaches));
+    throw core::InputError("--grid '" + spec + "': " + std::to_string(total) +
+                           " approaches; a sweep has at most " + std::to_string(kMaxApproaches));
   }
   return grid;
 }
