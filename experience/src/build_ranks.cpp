@@ -132,7 +132,8 @@ std::exception_ptr Serve(const MpiContext& mpi, const BuildPlan& plan, WorkQueue
     ranks.Poll();
     if (local_idle && ranks.active() == 0 && (writer.done() || stopping)) break;
   }
-  if (!write_failure) writer.Flush();
+  // The rows of an unfinished transaction are not written: the database
+  // holds whole batches (and whole sweeps) only; a rerun recomputes them.
   for (const std::exception_ptr& f : {write_failure, inbox.failure(), ranks.failure()}) {
     if (f) return f;
   }

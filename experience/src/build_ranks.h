@@ -15,8 +15,9 @@ namespace graspx::experience::internal {
 
 /// Rank 0: runs `threads` worker threads on `queue` and serves the other
 /// ranks until every chunk is written, or until a stop request (`stop`) or a
-/// failure, after which the chunks in flight are collected and the build
-/// ends. Returns the first failure (of a thread or of a rank), if any.
+/// failure, after which the chunks in flight are collected, the rows of an
+/// unfinished transaction dropped, and the build ends. Returns the first failure (of a thread or of
+/// a rank), if any.
 std::exception_ptr Serve(const MpiContext& mpi, const BuildPlan& plan, WorkQueue& queue,
                          OrderedWriter& writer, int threads, const std::atomic<bool>* stop);
 

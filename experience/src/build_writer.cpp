@@ -38,7 +38,15 @@ void OrderedWriter::WriteChunk(std::vector<database::GraspRecord>& records) {
   sweep_done_ += static_cast<long long>(records.size());
   pending_.insert(pending_.end(), std::make_move_iterator(records.begin()),
                   std::make_move_iterator(records.end()));
-  if (static_cast<int>(pending_.size()) >= batch_) Flush();
+  // One transaction per `batch` rows, whatever the chunk size.
+  const std::size_t batch = static_cast<std::size_t>(batch_);
+  std::size_t begin = 0;
+  for (; pending_.size() - begin >= batch; begin += batch) {
+    const std::vector<database::GraspRecord> transaction(pending_.begin() + begin,
+                                                         pending_.begin() + begin + batch);
+    added_ += db_.InsertBatch(transaction);
+  }
+  pending_.erase(pending_.begin(), pending_.begin() + begin);
   ReportProgress();
 }
 

@@ -29,15 +29,16 @@ class OrderedWriter {
   bool done() const { return next_chunk_ >= static_cast<int>(chunk_sweep_.size()); }
   /// Chunks written so far (in order).
   int written() const { return next_chunk_; }
-  /// Writes the rows held back for the current transaction (after a stop:
-  /// later chunks that arrived out of order are dropped; a rerun redoes them).
-  void Flush();
 
   long long evaluated() const { return evaluated_; }
   long long added() const { return added_; }
   const std::map<std::string, long long>& status() const { return status_; }
 
  private:
+  /// Commits the rows of the current transaction. Only a full transaction
+  /// (`batch` rows) or a sweep's last rows are committed: rows held back when
+  /// the build stops are dropped, and a rerun redoes them.
+  void Flush();
   void WriteChunk(std::vector<database::GraspRecord>& records);
   /// Completes the sweeps whose chunks are all written.
   void AdvanceSweeps();

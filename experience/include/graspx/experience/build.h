@@ -41,9 +41,11 @@ struct BuildRequest {
   /// number of workers.
   int chunk = 0;
   /// A stop request: checked between chunks; once set, no new chunk is
-  /// handed out, the chunks in flight are finished and written, and the
-  /// build returns with BuildSummary::stopped (the database stays
-  /// consistent and the next run resumes). May be set from a signal handler.
+  /// handed out, the chunks in flight are finished, the transactions they
+  /// complete are written (whole batches only: the rows of an unfinished one
+  /// are dropped), and the build returns with BuildSummary::stopped (the
+  /// database stays consistent and the next run resumes). May be set from a
+  /// signal handler.
   const std::atomic<bool>* stop = nullptr;
 };
 
