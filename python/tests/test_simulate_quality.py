@@ -39,7 +39,7 @@ def test_simulate_accepts_numpy_and_primitive_model(cli):
 
 
 def contact_grasp():
-    """A force-closure grasp of the bottle (four contacts)."""
+    """A force-closure grasp of the bottle."""
     doc = graspx.simulate("bottle", "barrett", "wrap", (1.2, 0.0, 0.0))
     assert doc["status"] == "force_closure" and len(doc["contacts"]) >= 2, doc
     return doc
