@@ -71,6 +71,7 @@ py::object Simulate(const SimulateArgs& a) {
   q.log_path = PathText(a.log);
   q.lift = a.lift;
   q.force = a.force;
+  q.controller = a.controller;
   q.export_path = PathText(a.export_path);
   return RunReleased([&](const Reporter& r) { return ToJson(experience::Simulate(q, r)); });
 }
@@ -118,6 +119,7 @@ py::object Build(const BuildArgs& a) {
   q.cone_edges = a.cone_edges;
   q.metrics = a.metrics;
   q.dynamic = a.dynamic;
+  q.controller = a.controller;
   return RunReleased([&](const Reporter& r) { return ToJson(experience::RunBuild(q, r)); });
 }
 
@@ -158,6 +160,7 @@ py::object Robustness(const RobustnessArgs& a) {
   q.threads = a.threads;
   q.dynamic = a.dynamic;
   q.lift = a.lift;
+  q.controller = a.controller;
   q.store = a.store;
   q.details = a.details;
   q.csv = PathText(a.csv);

@@ -32,6 +32,7 @@ struct SimulateArgs {
   std::string model, units;
   std::optional<std::vector<double>> pose;  ///< x, y (m), yaw (rad) on the table
   bool dynamic = false, lift = false;
+  std::string controller = "graspx";
   double tolerance = 1e-4, force = 5.0;
   int cone_edges = 8;
   OptionalPath log, export_path;
@@ -53,6 +54,7 @@ struct BuildArgs {
   double tolerance = 1e-4;
   std::string metrics = "auto";
   bool dynamic = false;
+  std::string controller = "graspx";
 };
 pybind11::object Build(const BuildArgs& args);
 
@@ -75,6 +77,7 @@ struct RobustnessArgs {
   std::vector<double> errors;
   int top = 50, trials = 50, threads = 0;
   bool rotations = false, dynamic = false, lift = false, store = true, details = false;
+  std::string controller = "graspx";
   double rotation_step = 0, max_rotation = 0;
   long long seed = 1;
   OptionalPath csv, svg;

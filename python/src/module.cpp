@@ -40,13 +40,14 @@ void DefineSimulate(py::module_& m) {
          const std::vector<double>& approach, const std::string& model,
          const std::optional<std::vector<double>>& pose, bool dynamic, const std::string& units,
          double tolerance, int cone_edges, bool lift, double force, const OptionalPath& log,
-         const OptionalPath& export_path) {
+         const OptionalPath& export_path, const std::string& controller) {
         return Simulate({object, hand, grasp, approach, model, units, pose, dynamic, lift,
-                         tolerance, force, cone_edges, log, export_path});
+                         controller, tolerance, force, cone_edges, log, export_path});
       },
       "object"_a, "hand"_a, "grasp"_a, "approach"_a, "model"_a = "full", "pose"_a = py::none(),
       "dynamic"_a = false, "units"_a = "m", "tolerance"_a = 1e-4, "cone_edges"_a = 8,
       "lift"_a = false, "force"_a = 5.0, "log"_a = py::none(), "export"_a = py::none(),
+      "controller"_a = "graspx",
       "One grasp, as `graspx simulate --json`. approach = (theta, phi, psi[, retract]) in rad "
       "(and m); pose = (x, y, yaw) of the object on the table (m, rad). Contacts are in the "
       "object frame (normals into the object), hand_pose is the palm frame in the world. "
@@ -69,13 +70,14 @@ void DefineBuild(py::module_& m) {
       [](const std::filesystem::path& db, const std::filesystem::path& object,
          const std::string& hand, const std::string& grasp, const std::string& model,
          const OptionalText& grid, int threads, const std::string& units, int batch, int chunk,
-         double tolerance, int cone_edges, const std::string& metrics, bool dynamic) {
+         double tolerance, int cone_edges, const std::string& metrics, bool dynamic,
+         const std::string& controller) {
         return Build({db, object, hand, grasp, model, units, grid, threads, batch, chunk,
-                      cone_edges, tolerance, metrics, dynamic});
+                      cone_edges, tolerance, metrics, dynamic, controller});
       },
       "db"_a, "object"_a, "hand"_a, "grasp"_a, "model"_a = "full", "grid"_a = py::none(),
       "threads"_a = 0, "units"_a = "m", "batch"_a = 512, "chunk"_a = 0, "tolerance"_a = 1e-4,
-      "cone_edges"_a = 8, "metrics"_a = "auto", "dynamic"_a = false,
+      "cone_edges"_a = 8, "metrics"_a = "auto", "dynamic"_a = false, "controller"_a = "graspx",
       "Sweep the approach grid (grid 'AxBxC[xD]', default 9x17x9[x6]) of an object x hand x "
       "grasp type (or 'all') and store every grasp in the database, as `graspx build --json`. "
       "Resumes an interrupted build; threads=0 uses every core.");
@@ -105,17 +107,18 @@ void DefineRobustness(py::module_& m) {
          const OptionalText& execute_model, int top, const std::vector<double>& errors, int trials,
          bool rotations, double rotation_step, double max_rotation, long long seed, int threads,
          bool dynamic, bool lift, bool store, bool details, const std::string& units,
-         const OptionalPath& csv, const OptionalPath& svg) {
+         const OptionalPath& csv, const OptionalPath& svg, const std::string& controller) {
         return Robustness(
-            {db,     object,  hand,          grasp,        model,     units,   execute_model,
-             errors, top,     trials,        threads,      rotations, dynamic, lift,
-             store,  details, rotation_step, max_rotation, seed,      csv,     svg});
+            {db,     object,  hand,       grasp,         model,        units,   execute_model,
+             errors, top,     trials,     threads,       rotations,    dynamic, lift,
+             store,  details, controller, rotation_step, max_rotation, seed,    csv,
+             svg});
       },
       "db"_a, "object"_a, "hand"_a, "grasp"_a, "model"_a = "full", "execute_model"_a = py::none(),
       "top"_a = 50, "errors"_a = std::vector<double>{0, 0.01, 0.02, 0.03, 0.04}, "trials"_a = 50,
       "rotations"_a = false, "rotation_step"_a = kPi / 180, "max_rotation"_a = kPi, "seed"_a = 1,
       "threads"_a = 0, "dynamic"_a = false, "lift"_a = false, "store"_a = true, "details"_a = false,
-      "units"_a = "m", "csv"_a = py::none(), "svg"_a = py::none(),
+      "units"_a = "m", "csv"_a = py::none(), "svg"_a = py::none(), "controller"_a = "graspx",
       "Success rate of the best stored grasps under object pose errors (errors: translation "
       "lengths in m; rotations: each grasp's rotation tolerance in rad), as `graspx robustness "
       "--json`. store=False leaves the database's robustness column alone.");
