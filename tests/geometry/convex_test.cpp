@@ -8,21 +8,15 @@
 #include <cmath>
 #include <random>
 
+#include "closed_forms.h"
+
 namespace graspx::geometry {
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 namespace {
 
-double PointBoxDistance(const Vector3d& p, const Vector3d& half) {
-  return (p.cwiseAbs() - half).cwiseMax(0.0).norm();
-}
-
-// Distance from p to a solid cylinder (radius r, half height h) along z; 0 inside.
-double PointCylinderDistance(const Vector3d& p, double r, double h) {
-  const double dr = std::max(0.0, std::hypot(p.x(), p.y()) - r);
-  const double dz = std::max(0.0, std::abs(p.z()) - h);
-  return std::hypot(dr, dz);
-}
+using test::PointBoxDistance;
+using test::PointCylinderDistance;
 
 Isometry3d RandomPose(std::mt19937& rng, double radius) {
   std::uniform_real_distribution<double> u(-1, 1);
@@ -158,4 +152,4 @@ TEST(MeshTree, MatchesBruteForceOverTriangles) {
 }
 
 }  // namespace
-}  // namespace graspx::planner::geometry
+}  // namespace graspx::geometry

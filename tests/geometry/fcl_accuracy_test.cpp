@@ -34,6 +34,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include "graspx/geometry/convex.h"
+#include "closed_forms.h"
 
 namespace graspx::geometry {
 namespace {
@@ -43,16 +44,8 @@ using Eigen::Vector3d;
 
 // ---- closed forms -----------------------------------------------------------
 
-double PointBoxDistance(const Vector3d& p, const Vector3d& half) {
-  return (p.cwiseAbs() - half).cwiseMax(0.0).norm();
-}
-
-// Distance from p to a solid cylinder (radius r, half height h) about z.
-double PointCylinderDistance(const Vector3d& p, double r, double h) {
-  const double dr = std::max(0.0, std::hypot(p.x(), p.y()) - r);
-  const double dz = std::max(0.0, std::abs(p.z()) - h);
-  return std::hypot(dr, dz);
-}
+using test::PointBoxDistance;
+using test::PointCylinderDistance;
 
 // Distance between segments p1q1 and p2q2 (Ericson, Real-Time Collision
 // Detection, 5.1.9).
