@@ -56,7 +56,6 @@ SimModel::SimModel(const objects::Object& obj, const hands::HandModel& h,
   const int n_joints = hand.num_joints();
   links.resize(n_links);
   link_mu.resize(n_links);
-  sensor_mu.resize(n_links);
   auto friction = [&](const std::string& material, const std::string& where) {
     try {
       return FrictionCoefficient(object.material(), material);
@@ -74,8 +73,8 @@ SimModel::SimModel(const objects::Object& obj, const hands::HandModel& h,
           std::max(lg.extent, shape.X_FS.translation().norm() + geometry::BoundingRadius(shape));
     }
     link_mu[l] = friction(link.material, "link '" + link.name + "'");
-    for (const auto& s : link.sensors)
-      sensor_mu[l].push_back(friction(s.material, "sensor '" + s.name + "'"));
+    // Pad materials are checked here, so that ContactFriction cannot throw.
+    for (const auto& s : link.sensors) friction(s.material, "sensor '" + s.name + "'");
   }
 
   // Chains: the joints upstream of each link.
@@ -233,12 +232,7 @@ Vector3d SimModel::OutwardNormal(const LinkDistance& d) const {
 }
 
 double SimModel::ContactFriction(int link, const Isometry3d& X_OL, const Vector3d& p_O) const {
-  const auto& sensors = hand.link(link).sensors;
-  const Vector3d p_L = X_OL.inverse() * p_O;
-  for (std::size_t s = 0; s < sensors.size(); ++s) {
-    if (hands::OnSensorPatch(sensors[s], p_L)) return sensor_mu[link][s];
-  }
-  return link_mu[link];
+  return FrictionCoefficient(object.material(), hands::MaterialAt(hand.link(link), X_OL.inverse() * p_O));
 }
 
 double SimModel::PreshapeReach(const hands::GraspType& grasp) const {

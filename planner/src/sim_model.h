@@ -63,10 +63,8 @@ struct SimModel {
   std::vector<std::vector<bool>> downstream;
   /// Link pairs checked for self-collision.
   std::vector<LinkPair> self_pairs;
-  /// Friction with the object: of each link's own material, and of each of
-  /// its sensor patches.
+  /// Friction of each link's own material with the object's.
   std::vector<double> link_mu;
-  std::vector<std::vector<double>> sensor_mu;
 
   /// @throws std::invalid_argument for invalid options or an unknown material.
   SimModel(const objects::Object& object, const hands::HandModel& hand,
@@ -87,7 +85,8 @@ struct SimModel {
   /// Outward unit normal of the object at a contact (analytic for primitives,
   /// the triangle's for meshes).
   Vector3d OutwardNormal(const LinkDistance& d) const;
-  /// Friction coefficient of a contact at p_O on link `link` at X_OL.
+  /// Friction coefficient of a contact at p_O on link `link` at X_OL: the
+  /// object's material against hands::MaterialAt (the pad's or the link's).
   double ContactFriction(int link, const Isometry3d& X_OL, const Vector3d& p_O) const;
   /// The preshape's reach ahead of the palm along +z_P (m).
   double PreshapeReach(const hands::GraspType& grasp) const;
