@@ -161,7 +161,9 @@ TEST_F(BarrettSimulation, ContactsOnTheSurfaceAndNoPenetration) {
       const Vector3d p_B = box.X_FS.inverse() * c.contact.p_OC;
       int on_faces = 0;
       for (int i = 0; i < 3; ++i) on_faces += std::abs(std::abs(p_B[i]) - 0.5 * box.size[i]) < 1e-6;
-      if (on_faces < 2) EXPECT_NEAR(c.contact.n_OC.cwiseAbs().maxCoeff(), 1.0, 1e-9);
+      if (on_faces < 2) {
+        EXPECT_NEAR(c.contact.n_OC.cwiseAbs().maxCoeff(), 1.0, 1e-9);
+      }
       const Vector3d inner = box.X_FS.inverse() * (c.contact.p_OC + 1e-3 * c.contact.n_OC);
       EXPECT_TRUE(((0.5 * box.size).array() - inner.array().abs() > -1e-9).all());
       EXPECT_GT(c.contact.mu, 0.0);
