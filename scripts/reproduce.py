@@ -119,8 +119,10 @@ def main():
     work = tempfile.mkdtemp(prefix="graspx_repro_db_")
     db = os.path.join(work, "experience.db")
     g = Runner(a.graspx, a.threads)
-    power_grid, precision_grid = ("5x9x5", "5x9x5x3") if a.quick else ("9x17x9", "9x17x9x6")
-    precision_grid = a.precision_grid or precision_grid
+    precision_grid = a.precision_grid or ("5x9x5x3" if a.quick else "9x17x9x6")
+    # graspx build reads a four-part grid as the first three parts for power
+    # grasps, so one spec serves every grasp type.
+    power_grid = precision_grid.rsplit("x", 1)[0]
     trials, top = (10, 10) if a.quick else (50, 50)
     errors = [0.0, 0.01, 0.02, 0.03, 0.04]
     err_arg = ",".join(str(e) for e in errors)
@@ -134,10 +136,8 @@ def main():
     for obj in OBJECTS:
         for model in ("full", "primitive"):
             for hand, grasp in GRASPS:
-                kind_grid = precision_grid if grasp in ("two_finger_thumb", "precision_disc",
-                                                         "four_finger_thumb") else power_grid
                 doc = g.run("build", "--db", db, "--object", obj, "--model", model, "--hand", hand,
-                            "--grasp", grasp, "--grid", kind_grid, "--quiet")
+                            "--grasp", grasp, "--grid", precision_grid, "--quiet")
                 builds[(obj, model, hand, grasp)] = doc["status"]
 
     # 2. Figs. 13-16 (and the rice box): success rate against position error.
