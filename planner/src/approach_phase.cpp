@@ -20,14 +20,12 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
                      double* travel) {
   const double tol = m.options.contact_tolerance;
   const int n_links = m.hand.num_links();
-  std::vector<double> dist(n_links, kInf);  // last certified distance
-  std::vector<double> moved(n_links, 0.0);  // motion since that distance
-  std::vector<bool> fresh(n_links, false);
+  // Links without geometry keep an infinite gap.
+  std::vector<LazyGap> gap(n_links, LazyGap{kInf, 0.0, false});
   for (int l = 0; l < n_links; ++l) {
     if (m.links[l].convex.empty()) continue;
-    dist[l] = m.ObjectDistance(l, s->X_OL[l], &s->queries).distance;
-    fresh[l] = true;
-    if (dist[l] <= 0) return ApproachEnd::kInside;
+    gap[l] = {m.ObjectDistance(l, s->X_OL[l], &s->queries).distance, 0.0, true};
+    if (gap[l].dist <= 0) return ApproachEnd::kInside;
   }
   const double table_rate = m.options.table ? std::max(0.0, -dir_O.z()) : 0.0;
   *travel = 0.0;
@@ -39,18 +37,16 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
       int arg = -1;
       double lb_min = kInf;
       for (int l = 0; l < n_links; ++l) {
-        if (dist[l] - moved[l] < lb_min) {
-          lb_min = dist[l] - moved[l];
+        if (gap[l].bound() < lb_min) {
+          lb_min = gap[l].bound();
           arg = l;
         }
       }
-      if (arg < 0 || fresh[arg]) {
+      if (arg < 0 || gap[arg].fresh) {
         d_min = lb_min;
         break;
       }
-      dist[arg] = m.ObjectDistance(arg, s->X_OL[arg], &s->queries).distance;
-      moved[arg] = 0.0;
-      fresh[arg] = true;
+      gap[arg] = {m.ObjectDistance(arg, s->X_OL[arg], &s->queries).distance, 0.0, true};
     }
     if (d_min < tol) return ApproachEnd::kTouched;
     double step = d_min - 0.5 * tol;
@@ -64,9 +60,9 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
     *travel += step;
     s->X_OH.translation() += step * dir_O;
     for (auto& X : s->X_OL) X.translation() += step * dir_O;
-    for (int l = 0; l < n_links; ++l) {
-      moved[l] += step;
-      fresh[l] = false;
+    for (auto& g : gap) {
+      g.moved += step;
+      g.fresh = false;
     }
   }
   return ApproachEnd::kPassed;

@@ -12,15 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// A certified distance that is refreshed lazily: `dist` was exact when
-/// `moved` was 0, and the gap is at least dist - moved.
-struct LazyGap {
-  double dist = kInf;
-  double moved = kInf;  // forces a refresh before first use
-  bool fresh = false;
-  double bound() const { return dist - moved; }
-};
-
 /// The scratch state of the closing loop.
 class Closing {
  public:

@@ -3,6 +3,7 @@
 // approach along +z_P, the closing of the fingers and the contacts of the
 // final grasp. Each is a function of the constant model (sim_model.h), the
 // grasp type and the scratch state below.
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,6 +24,16 @@ struct SimState {
 
   /// Recomputes q and X_OL from dofs, broke and X_OH.
   void Update(const SimModel& model);
+};
+
+/// A certified distance that is refreshed lazily: `dist` was exact when
+/// `moved` was 0, and the gap is at least dist - moved. The default forces a
+/// refresh before first use.
+struct LazyGap {
+  double dist = std::numeric_limits<double>::infinity();
+  double moved = std::numeric_limits<double>::infinity();
+  bool fresh = false;
+  double bound() const { return dist - moved; }
 };
 
 /// How the approach ended.
