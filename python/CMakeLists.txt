@@ -48,8 +48,10 @@ if(GRASPX_BUILD_TESTS)
   endif()
   add_test(NAME python_graspx
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --graspx-module-dir=$<TARGET_FILE_DIR:graspx_python>
+                   --graspx-exe=$<TARGET_FILE:graspx>
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_graspx PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRASPX_EXE=$<TARGET_FILE:graspx>"
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:graspx_python>;GRASPX_EXE=$<TARGET_FILE:graspx>"
     TIMEOUT 600)
 endif()

@@ -1,16 +1,45 @@
-"""Shared fixtures: the graspx program beside the module (GRASPX_EXE, set by
-ctest) to cross-check every function against the command's --json output."""
+"""Shared fixtures: the graspx program beside the module to cross-check every
+function against the command's --json output.
+
+ctest passes both on the command line (--graspx-module-dir: the directory of
+the built module, put first on sys.path; --graspx-exe: the program), so the
+run does not depend on the environment; by hand, PYTHONPATH and GRASPX_EXE
+work too."""
 import json
 import os
 import subprocess
+import sys
 
 import pytest
 
 
-def _exe():
-    exe = os.environ.get("GRASPX_EXE")
+def pytest_addoption(parser):
+    parser.addoption("--graspx-module-dir", default=None,
+                     help="directory holding the built graspx module")
+    parser.addoption("--graspx-exe", default=os.environ.get("GRASPX_EXE"),
+                     help="the graspx program (default: $GRASPX_EXE)")
+
+
+def pytest_configure(config):
+    """Imports the module under test before any test module is collected, so
+    that a module that is missing or does not load fails once, saying what
+    was there."""
+    module_dir = config.getoption("--graspx-module-dir")
+    if module_dir:
+        sys.path.insert(0, module_dir)
+    try:
+        import graspx  # noqa: F401
+    except ImportError as e:
+        listing = sorted(os.listdir(module_dir)) if module_dir and os.path.isdir(module_dir) else None
+        raise pytest.UsageError(
+            f"cannot import graspx: {e}; --graspx-module-dir={module_dir!r} holds {listing}; "
+            f"python {sys.executable} {sys.version.split()[0]}; sys.path={sys.path}")
+
+
+def _exe(config):
+    exe = config.getoption("--graspx-exe")
     if not exe or not os.path.exists(exe):
-        pytest.fail("GRASPX_EXE must name the graspx program (ctest sets it)")
+        pytest.fail(f"--graspx-exe or GRASPX_EXE must name the graspx program (got {exe!r})")
     return exe
 
 
@@ -41,8 +70,8 @@ class Cli:
 
 
 @pytest.fixture(scope="session")
-def cli():
-    return Cli(_exe())
+def cli(pytestconfig):
+    return Cli(_exe(pytestconfig))
 
 
 def without(doc, *keys):
