@@ -1,12 +1,16 @@
-// Epsilon-L1: fast exact EPA vs the full-hull qhull reference, on the same
-// hand-like wrench sets (contacts clustered on 2-4 patches of a sphere or a
-// box, 8 cone edges, mu in {0.2, 0.5, 1}, force-closure sets only).
+// Epsilon-L1 and volume-L1: the fast exact methods (EPA, own incremental
+// hull) vs the full-hull qhull reference, on the same hand-like wrench sets
+// (contacts clustered on 2-4 patches of a sphere or a box, 8 cone edges, mu in
+// {0.2, 0.5, 1}, force-closure sets only).
 //
 // Besides the Google Benchmark timings (mean per set over a pool of 60 sets),
-// `main` first prints (unless --no_table) a table of per-set medians and maxima (each set timed as
-// the minimum of 5 runs), the figures quoted in docs/quality.md.
+// `main` first prints (unless --no_table) tables of per-set medians and maxima
+// (each set timed as the minimum of 5 runs, qhull of 3), the figures quoted
+// in docs/quality.md. Target: fast volume of 10 contacts x 8 edges <= 0.3 ms
+// median.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -72,6 +76,7 @@ const std::vector<WrenchSet>& Pool(int n) {
 }
 
 double FastEps(const WrenchSet& w) { return graspx::planner::EpsilonL1Fast(w).epsilon_l1; }
+double FastVol(const WrenchSet& w) { return graspx::planner::VolumeL1Fast(w).volume_l1; }
 double QhullEps(const WrenchSet& w) { return graspx::planner::QhullMetrics(w, false).epsilon_l1; }
 double QhullBoth(const WrenchSet& w) {
   const auto r = graspx::planner::QhullMetrics(w, true);
@@ -105,6 +110,7 @@ BENCHMARK_TEMPLATE(BM_Pool, QhullEps)
     ->Arg(16)
     ->Name("qhull_epsilon");
 BENCHMARK_TEMPLATE(BM_Pool, QhullBoth)->Arg(10)->Name("qhull_epsilon_volume");
+BENCHMARK_TEMPLATE(BM_Pool, FastVol)->Arg(3)->Arg(4)->Arg(6)->Arg(10)->Arg(16)->Name("fast_volume");
 
 double SecondsOf(double (*f)(const WrenchSet&), const WrenchSet& w, int reps) {
   double best = 1e30;
@@ -141,6 +147,28 @@ void PrintTable() {
                 pool.size(), Median(tf), *std::max_element(tf.begin(), tf.end()), Median(tq),
                 *std::max_element(tq.begin(), tq.end()), Median(tq) / Median(tf), Median(it),
                 *std::max_element(it.begin(), it.end()), Median(fc));
+  }
+  std::printf(
+      "\n| contacts | sets | fast volume median us (max) | qhull volume median us (max) | "
+      "speed-up of medians | facets median | facets created median | worst relative "
+      "difference |\n|---|---|---|---|---|---|---|---|\n");
+  for (int n : {3, 4, 6, 10, 16}) {
+    const auto& pool = Pool(n);
+    std::vector<double> tf, tq, fin, cre;
+    double worst = 0.0;
+    for (const auto& w : pool) {
+      tf.push_back(1e6 * SecondsOf(FastVol, w, 5));
+      tq.push_back(1e6 * SecondsOf(QhullBoth, w, 3));
+      const auto r = graspx::planner::VolumeL1Fast(w);
+      const double ref = graspx::planner::QhullMetrics(w, true).volume_l1;
+      worst = std::max(worst, std::abs(r.volume_l1 - ref) / ref);
+      fin.push_back(r.facets);
+      cre.push_back(r.facets_created);
+    }
+    std::printf("| %d | %zu | %.1f (%.1f) | %.0f (%.0f) | %.0fx | %.0f | %.0f | %.1e |\n", n,
+                pool.size(), Median(tf), *std::max_element(tf.begin(), tf.end()), Median(tq),
+                *std::max_element(tq.begin(), tq.end()), Median(tq) / Median(tf), Median(fin),
+                Median(cre), worst);
   }
   std::fflush(stdout);
 }

@@ -84,24 +84,29 @@ QualityResult EvaluateQuality(const std::vector<Vector6d>& wrenches, Metrics met
   r.has_epsilon = want_eps;
   r.has_volume = want_vol;
   r.method = method;
-  if (method == Method::kQhull || (want_vol && !want_eps)) {
-    // The reference, or volume alone: one full hull answers everything.
+  if (method == Method::kQhull) {
+    // The reference: one full hull answers everything.
     const QhullResult q = QhullMetrics(wrenches, want_vol);
-    r.method = Method::kQhull;
     r.force_closure = q.force_closure;
     r.epsilon_l1 = want_eps ? q.epsilon_l1 : 0.0;
     r.volume_l1 = want_vol ? q.volume_l1 : 0.0;
     r.facets = q.facets;
     return r;
   }
+  // Closure is always reported, so the expanding polytope runs even for the
+  // volume alone (a small fraction of the volume's cost).
   const EpsilonFastResult f = EpsilonL1Fast(wrenches);
   r.force_closure = f.force_closure;
-  r.epsilon_l1 = f.epsilon_l1;
+  r.epsilon_l1 = want_eps ? f.epsilon_l1 : 0.0;
   r.iterations = f.iterations;
   r.facets = f.facets_created;
   r.fallback = f.fallback;
   if (f.fallback) r.method = Method::kQhull;
-  if (want_vol) r.volume_l1 = QhullMetrics(wrenches, true).volume_l1;
+  if (want_vol) {
+    const VolumeFastResult v = VolumeL1Fast(wrenches);
+    r.volume_l1 = v.volume_l1;
+    r.fallback = r.fallback || v.fallback;
+  }
   return r;
 }
 

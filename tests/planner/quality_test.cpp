@@ -3,11 +3,13 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "graspx/planner/quality.h"
@@ -336,6 +338,141 @@ TEST(Quality, FastMatchesQhullNearClosureBoundary) {
   }
   EXPECT_GE(sets, 150);
   EXPECT_GT(closed, 30);
+}
+
+// ------------------------------------------------------------ fast volume
+// |fast - ref| <= 1e-9 ref + 1e-15 s^6 (docs/quality.md): below volumes of
+// about 1e-6 s^6 (near-flat hulls) a purely relative bound is beyond double
+// precision, for qhull as for any method.
+void ExpectVolumeNear(double fast, double ref, const std::vector<Vector6d>& w,
+                      const std::string& what) {
+  EXPECT_NEAR(fast, ref, 1e-9 * ref + 1e-15 * std::pow(Scale(w), 6)) << what;
+}
+
+TEST(Quality, FastVolumeMatchesQhullOnRandomSets) {
+  Generator gen(4711);
+  int sets = 0, retries = 0;
+  for (int s = 0; s < 300; ++s) {
+    const double q = gen.U(0.0, 1.0);
+    const int n = 2 + static_cast<int>(11 * q * q);
+    WrenchSpaceParams params;
+    params.cone_edges = (s % 7 == 0) ? gen.I(3, 6) : (s % 11 == 0 ? 12 : 8);
+    params.torque_scale = 0.07;
+    params.p_OCenter = Eigen::Vector3d(gen.U(-0.01, 0.01), gen.U(-0.01, 0.01), gen.U(-0.01, 0.01));
+    const auto w = ContactWrenches(gen.Contacts(n, s % 3 == 0, s % 2 == 0), params);
+    const QhullResult ref = QhullMetrics(w, true);
+    const VolumeFastResult fast = VolumeL1Fast(w);
+    ExpectVolumeNear(fast.volume_l1, ref.volume_l1, w, "random set " + std::to_string(s));
+    EXPECT_FALSE(fast.fallback) << s;
+    if (ref.volume_l1 > 0.0) {
+      EXPECT_GT(fast.facets, 0) << s;
+    }
+    retries += fast.retries;
+    ++sets;
+  }
+  std::printf("random sets: %d (%d perturbed retries)\n", sets, retries);
+}
+
+// Exactly degenerate structure a floating-point hull cannot decide by
+// itself: contacts in point-symmetric pairs on the faces of a box (parallel
+// and opposite friction pyramids, many coplanar wrenches), 4 to 16 edges.
+TEST(Quality, FastVolumeMatchesQhullOnSymmetricBoxGrasps) {
+  Generator gen(99);
+  const Eigen::Vector3d half(0.04, 0.03, 0.06);
+  int compared = 0;
+  for (int s = 0; s < 120; ++s) {
+    std::vector<Contact> cs;
+    for (int k = 0; k < 1 + s % 4; ++k) {
+      const int axis = gen.I(0, 2);
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (int a = 0; a < 3; ++a) {
+        if (a != axis) p[a] = (s % 2 ? 0.5 * gen.I(-1, 1) : gen.U(-1, 1)) * half[a];
+      }
+      p[axis] = half[axis];
+      Contact c;
+      c.mu = s % 3 == 0 ? 0.5 : gen.U(0.2, 1.0);
+      c.p_OC = p;
+      c.n_OC = -Eigen::Vector3d::Unit(axis);
+      cs.push_back(c);
+      c.p_OC = -p;  // the point-symmetric partner
+      c.n_OC = Eigen::Vector3d::Unit(axis);
+      cs.push_back(c);
+    }
+    WrenchSpaceParams params;
+    params.cone_edges = s % 5 == 0 ? 4 : (s % 5 == 1 ? 16 : 8);
+    params.torque_scale = 0.08;
+    const auto w = ContactWrenches(cs, params);
+    const VolumeFastResult fast = VolumeL1Fast(w);
+    EXPECT_FALSE(fast.fallback) << s;
+    const QhullResult ref = QhullMetrics(w, true);
+    if (ref.facets == 0 && fast.volume_l1 > 0.0) continue;  // qhull's own precision error
+    ExpectVolumeNear(fast.volume_l1, ref.volume_l1, w, "symmetric set " + std::to_string(s));
+    ++compared;
+  }
+  EXPECT_GE(compared, 115);
+}
+
+// Independent of qhull: vol(A w + b) = |det A| vol(w). Random maps, and maps
+// squashing one direction by t down to 1e-9 (near-flat hulls, which may go
+// to the qhull fallback below about 1e-6); thinner than the flat limit
+// (1e-12 s) the volume is 0 by definition.
+TEST(Quality, FastVolumeFollowsLinearMaps) {
+  Generator gen(31);
+  WrenchSpaceParams params;
+  params.torque_scale = 0.05;
+  for (int s = 0; s < 40; ++s) {
+    const auto w = ContactWrenches(gen.Contacts(2 + s % 6, s % 2 == 0, s % 3 == 0), params);
+    const double v = VolumeL1Fast(w).volume_l1;
+    if (!(v > 0.0)) continue;
+    Eigen::Matrix<double, 6, 6> A;
+    for (int i = 0; i < 36; ++i) A.data()[i] = gen.U(-1, 1);
+    Vector6d b;
+    for (int i = 0; i < 6; ++i) b[i] = gen.U(-2, 2);
+    std::vector<Vector6d> mapped;
+    for (const auto& x : w) mapped.push_back(A * x + b);
+    ExpectVolumeNear(VolumeL1Fast(mapped).volume_l1, std::abs(A.determinant()) * v, mapped,
+                     "linear map " + std::to_string(s));
+    // Squash along a random unit direction u: x -> x - (1 - t) (u.x) u.
+    Vector6d u;
+    for (int i = 0; i < 6; ++i) u[i] = gen.U(-1, 1);
+    u.normalize();
+    for (double t : {1e-3, 1e-6, 1e-9, 1e-14}) {
+      std::vector<Vector6d> thin;
+      for (const auto& x : w) thin.push_back(x - (1 - t) * u.dot(x) * u);
+      const VolumeFastResult r = VolumeL1Fast(thin);
+      if (t > 1e-4) {
+        EXPECT_FALSE(r.fallback) << s << " t " << t;
+      }
+      if (t < 1e-12) {
+        EXPECT_EQ(r.volume_l1, 0.0) << s;
+      } else {
+        ExpectVolumeNear(r.volume_l1, t * v, thin, "squashed by " + std::to_string(t));
+      }
+    }
+  }
+}
+
+// Repeated and nearly repeated wrenches, interior points and points on the
+// boundary change nothing.
+TEST(Quality, FastVolumeIgnoresRepeatsAndInteriorPoints) {
+  Generator gen(8);
+  WrenchSpaceParams params;
+  params.torque_scale = 0.05;
+  for (int s = 0; s < 20; ++s) {
+    const auto w = ContactWrenches(gen.Contacts(3 + s % 5, s % 2 == 0, true), params);
+    const double v = VolumeL1Fast(w).volume_l1;
+    std::vector<Vector6d> more = w;
+    for (size_t k = 0; k < w.size(); k += 3) {
+      more.push_back(w[k]);                                  // exact repeat
+      more.push_back(w[k] + 1e-15 * Vector6d::Unit(k % 6));  // near repeat
+      more.push_back(0.5 * (w[k] + w[(k + 1) % w.size()]));  // on an edge or inside
+      more.push_back((w[k] + w[(k + 5) % w.size()] + w[(k + 9) % w.size()]) / 3.0);
+    }
+    const VolumeFastResult r = VolumeL1Fast(more);
+    EXPECT_FALSE(r.fallback) << s;
+    // A near repeat may lie 1e-15 outside: its extra volume is below 1e-12 v.
+    ExpectVolumeNear(r.volume_l1, v, more, "with repeats " + std::to_string(s));
+  }
 }
 
 TEST(Quality, ThreadsGiveBitwiseIdenticalResults) {

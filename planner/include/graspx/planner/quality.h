@@ -11,8 +11,9 @@
 ///  - kQhull: the reference, a full 6-D hull with libqhull_r (reentrant, no
 ///    global state, nothing written to any file).
 ///  - kFast: exact epsilon-L1 by an expanding polytope (docs/quality.md,
-///    shared/reference/epsilon-fast.md) that never builds the full hull;
-///    volume_l1, when asked for, still comes from qhull.
+///    shared/reference/epsilon-fast.md) that never builds the full hull, and
+///    exact volume_l1 from an own triangulated incremental hull (about 10-30
+///    times faster than qhull); both fall back to qhull on an audit failure.
 ///
 /// Everything here is thread-safe (no globals) and deterministic.
 /// Degenerate input (no contacts, flat/repeated wrenches, mu = 0, fewer than
@@ -74,13 +75,13 @@ struct QualityResult {
   Method method = Method::kFast;  ///< method that produced epsilon_l1 (kQhull after a fallback)
   int iterations = 0;             ///< fast: EPA insertions; qhull: 0
   int facets = 0;                 ///< fast: facets created; qhull: hull facets
-  bool fallback = false;          ///< fast: audit failed and the full hull was used
+  bool fallback = false;          ///< fast: an audit failed and qhull answered (epsilon or volume)
 };
 
 /// Evaluates wrenches (any count, each a 6-vector in the same units).
 /// With `Metrics::kEpsilon` and `Method::kFast` no full hull is built.
-/// Force closure is always reported (it is decided by whichever computation
-/// runs; with kVolume alone it comes from qhull).
+/// Force closure is always reported: by the expanding polytope with kFast
+/// (also when only the volume is asked for), by qhull with kQhull.
 /// @throws std::invalid_argument if a wrench has a non-finite entry
 ///   ("wrenches[i]").
 QualityResult EvaluateQuality(const std::vector<Vector6d>& wrenches,
@@ -104,6 +105,25 @@ struct EpsilonFastResult {
 /// Exact epsilon-L1 by the expanding polytope of epsilon-fast.md.
 /// @throws std::invalid_argument on a non-finite wrench entry.
 EpsilonFastResult EpsilonL1Fast(const std::vector<Vector6d>& wrenches);
+
+/// Result of the fast exact volume.
+struct VolumeFastResult {
+  double volume_l1 = 0.0;  ///< 6-D volume of GWS_L1 (0 when degenerate)
+  int facets = 0;          ///< facets of the final triangulated hull
+  int insertions = 0;      ///< points inserted after the initial simplex
+  int facets_created = 0;  ///< facets created in all (all attempts)
+  int retries = 0;         ///< attempts that failed their audit (a larger perturbation followed)
+  bool fallback = false;   ///< every attempt failed and the qhull reference answered
+};
+
+/// Exact volume_l1 from a triangulated incremental hull (docs/quality.md):
+/// built on a deterministically perturbed copy of the deduplicated wrenches
+/// (1e-10 s, s the largest wrench norm) so that every tie is decided
+/// consistently, the volume summed over its facets from the exact wrenches.
+/// Agrees with the qhull reference to 1e-9 relative (tested). Flat input
+/// (thinner than 1e-12 s) and fewer than 7 distinct wrenches give 0.
+/// @throws std::invalid_argument on a non-finite wrench entry.
+VolumeFastResult VolumeL1Fast(const std::vector<Vector6d>& wrenches);
 
 /// Result of the qhull reference.
 struct QhullResult {
