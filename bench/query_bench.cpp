@@ -43,7 +43,11 @@ volatile long long g_sink = 0;
 const char* kGrid = "9x17x11x6";
 const char* kGrasp = "two_finger_thumb";
 
-fs::path DbPath() { return fs::temp_directory_path() / "graspx_query_bench_v2.db"; }
+// The schema version in the name: a cache of another schema is not opened.
+fs::path DbPath() {
+  return fs::temp_directory_path() /
+         ("graspx_query_bench_schema" + std::to_string(database::kSchemaVersion) + ".db");
+}
 
 /// Builds (once) the database by the real simulator, in threads.
 void EnsureDatabase() {
@@ -126,7 +130,7 @@ void Search(benchmark::State& state, bool screen_all) {
     int index = 0;
     db.ForEachGraspSummary(f, [&](const database::GraspSummary& r) {
       planner::StoredGrasp g{r.X_OH_pregrasp, r.X_OH, r.retract, q_pre, q_pre};
-      for (const auto& [name, value] : database::ParseJointsJson(r.joints_json)) {
+      for (const auto& [name, value] : r.joints) {
         g.q_final(hand.FindJoint(name)) = value;
       }
       selector.Offer(checker, g, index++);

@@ -3,15 +3,18 @@
 
 #include <sqlite3.h>
 
+#include <array>
+#include <bit>
 #include <chrono>
-#include <thread>
-
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -72,13 +75,31 @@ CREATE TABLE builds (
   expected       INTEGER NOT NULL DEFAULT 0,
   UNIQUE (object, model, hand, grasp, mode)
 );
-CREATE TABLE grasps (
+-- The storage of the grasps (schema 2): the repeated text of a row is an
+-- integer key (set_id, status_id, joint_list_id); the view grasps below
+-- presents the rows with the columns of schema 1.
+CREATE TABLE grasp_sets (
+  id     INTEGER PRIMARY KEY,
+  object TEXT NOT NULL,
+  model  TEXT NOT NULL,
+  hand   TEXT NOT NULL,
+  grasp  TEXT NOT NULL,
+  mode   TEXT NOT NULL CHECK (mode IN ('kinematic', 'dynamic')),
+  UNIQUE (object, model, hand, grasp, mode)
+);
+CREATE TABLE statuses (
+  id   INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE
+);
+CREATE TABLE joint_lists (
+  id    INTEGER PRIMARY KEY,
+  names TEXT NOT NULL,  -- JSON array of the joint names, in order
+  rest  BLOB NOT NULL,  -- the values of the rows whose joint_values is NULL (empty: all 0)
+  UNIQUE (names, rest)
+);
+CREATE TABLE grasp_data (
   id            INTEGER PRIMARY KEY,
-  object        TEXT NOT NULL,
-  model         TEXT NOT NULL,
-  hand          TEXT NOT NULL,
-  grasp         TEXT NOT NULL,
-  mode          TEXT NOT NULL CHECK (mode IN ('kinematic', 'dynamic')),
+  set_id        INTEGER NOT NULL REFERENCES grasp_sets (id),
   i_theta       INTEGER NOT NULL,
   i_phi         INTEGER NOT NULL,
   i_psi         INTEGER NOT NULL,
@@ -87,23 +108,27 @@ CREATE TABLE grasps (
   phi           REAL NOT NULL,
   psi           REAL NOT NULL,
   retract       REAL NOT NULL,
-  status        TEXT NOT NULL,
+  status_id     INTEGER NOT NULL REFERENCES statuses (id),
   force_closure INTEGER NOT NULL CHECK (force_closure IN (0, 1)),
   epsilon_l1    REAL,
   volume_l1     REAL,
+  pre_px REAL NOT NULL, pre_py REAL NOT NULL, pre_pz REAL NOT NULL, pre_qw REAL NOT NULL,
+  pre_qx REAL NOT NULL, pre_qy REAL NOT NULL, pre_qz REAL NOT NULL,
+  -- NULL: the hand never moved (the final pose is the pre-grasp pose)
   px REAL, py REAL, pz REAL, qw REAL, qx REAL, qy REAL, qz REAL,
-  pre_px REAL, pre_py REAL, pre_pz REAL, pre_qw REAL, pre_qx REAL, pre_qy REAL, pre_qz REAL,
-  joints        TEXT NOT NULL DEFAULT '{}',
+  joint_list_id INTEGER REFERENCES joint_lists (id),  -- NULL: no joints
+  -- little-endian IEEE-754 doubles, one per name of joint_list_id; NULL: the
+  -- list's rest values (the hand never moved, or all 0)
+  joint_values  BLOB,
   n_contacts    INTEGER NOT NULL DEFAULT 0,
   sim_seconds   REAL,
   robustness    REAL,
   extra         TEXT,
-  build_id      INTEGER REFERENCES builds (id),
-  created_at    TEXT,
-  UNIQUE (object, model, hand, grasp, mode, i_theta, i_phi, i_psi, i_retract)
+  created_at    INTEGER,  -- Unix time (s)
+  UNIQUE (set_id, i_theta, i_phi, i_psi, i_retract)
 );
 CREATE TABLE contacts (
-  grasp_id INTEGER NOT NULL REFERENCES grasps (id) ON DELETE CASCADE,
+  grasp_id INTEGER NOT NULL REFERENCES grasp_data (id) ON DELETE CASCADE,
   idx      INTEGER NOT NULL,
   link     TEXT NOT NULL,
   px REAL NOT NULL, py REAL NOT NULL, pz REAL NOT NULL,
@@ -111,24 +136,61 @@ CREATE TABLE contacts (
   mu REAL NOT NULL,
   PRIMARY KEY (grasp_id, idx)
 ) WITHOUT ROWID;
--- Best-first retrieval per (object, hand, grasp, mode), fully ordered by the
--- index (ties broken by the rest of the key).
-CREATE INDEX grasps_by_epsilon ON grasps
-  (object, hand, grasp, mode, epsilon_l1 DESC, model, i_theta, i_phi, i_psi, i_retract);
-CREATE INDEX grasps_by_volume ON grasps
-  (object, hand, grasp, mode, volume_l1 DESC, model, i_theta, i_phi, i_psi, i_retract);
-CREATE INDEX grasps_by_robustness ON grasps
-  (object, hand, grasp, mode, robustness DESC, model, i_theta, i_phi, i_psi, i_retract);
+-- Best-first retrieval of the force-closure grasps of a set (what query and
+-- robustness read), fully ordered by the index (ties broken by the key).
+CREATE INDEX grasp_data_by_epsilon ON grasp_data
+  (set_id, epsilon_l1 DESC, i_theta, i_phi, i_psi, i_retract) WHERE force_closure = 1;
+CREATE INDEX grasp_data_by_volume ON grasp_data
+  (set_id, volume_l1 DESC, i_theta, i_phi, i_psi, i_retract) WHERE force_closure = 1;
+CREATE INDEX grasp_data_by_robustness ON grasp_data
+  (set_id, robustness DESC, i_theta, i_phi, i_psi, i_retract) WHERE force_closure = 1;
+-- The rows as schema 1 stored them (joints as joint_names + joint_values).
+CREATE VIEW grasps AS SELECT
+  g.id AS id, s.object AS object, s.model AS model, s.hand AS hand, s.grasp AS grasp,
+  s.mode AS mode, g.i_theta AS i_theta, g.i_phi AS i_phi, g.i_psi AS i_psi,
+  g.i_retract AS i_retract, g.theta AS theta, g.phi AS phi, g.psi AS psi, g.retract AS retract,
+  st.name AS status, g.force_closure AS force_closure, g.epsilon_l1 AS epsilon_l1,
+  g.volume_l1 AS volume_l1,
+  CASE WHEN g.px IS NULL THEN g.pre_px ELSE g.px END AS px,
+  CASE WHEN g.px IS NULL THEN g.pre_py ELSE g.py END AS py,
+  CASE WHEN g.px IS NULL THEN g.pre_pz ELSE g.pz END AS pz,
+  CASE WHEN g.px IS NULL THEN g.pre_qw ELSE g.qw END AS qw,
+  CASE WHEN g.px IS NULL THEN g.pre_qx ELSE g.qx END AS qx,
+  CASE WHEN g.px IS NULL THEN g.pre_qy ELSE g.qy END AS qy,
+  CASE WHEN g.px IS NULL THEN g.pre_qz ELSE g.qz END AS qz,
+  g.pre_px AS pre_px, g.pre_py AS pre_py, g.pre_pz AS pre_pz, g.pre_qw AS pre_qw,
+  g.pre_qx AS pre_qx, g.pre_qy AS pre_qy, g.pre_qz AS pre_qz,
+  j.names AS joint_names,
+  CASE WHEN g.joint_values IS NOT NULL THEN g.joint_values WHEN length(j.rest) > 0 THEN j.rest
+    END AS joint_values, g.n_contacts AS n_contacts, g.sim_seconds AS sim_seconds,
+  g.robustness AS robustness, g.extra AS extra,
+  (SELECT b.id FROM builds b WHERE b.object = s.object AND b.model = s.model AND
+     b.hand = s.hand AND b.grasp = s.grasp AND b.mode = s.mode) AS build_id,
+  strftime('%Y-%m-%dT%H:%M:%SZ', g.created_at, 'unixepoch') AS created_at
+FROM grasp_data g JOIN grasp_sets s ON s.id = g.set_id JOIN statuses st ON st.id = g.status_id
+  LEFT JOIN joint_lists j ON j.id = g.joint_list_id;
 )sql";
 
 constexpr const char* kKeyOrder =
-    "object, model, hand, grasp, mode, i_theta, i_phi, i_psi, i_retract";
+    "s.object, s.model, s.hand, s.grasp, s.mode, g.i_theta, g.i_phi, g.i_psi, g.i_retract";
 
-constexpr const char* kGraspColumns =
-    "id, object, model, hand, grasp, mode, i_theta, i_phi, i_psi, i_retract, theta, phi, psi, "
-    "retract, status, force_closure, epsilon_l1, volume_l1, px, py, pz, qw, qx, qy, qz, pre_px, "
-    "pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz, joints, n_contacts, sim_seconds, robustness, "
-    "extra";
+// The storage tables joined as the view `grasps` joins them (the columns
+// that Impl::ReadGrasp reads, in its order).
+constexpr const char* kGraspSelect =
+    "SELECT g.id, s.object, s.model, s.hand, s.grasp, s.mode, g.i_theta, g.i_phi, g.i_psi, "
+    "g.i_retract, g.theta, g.phi, g.psi, g.retract, st.name, g.force_closure, g.epsilon_l1, "
+    "g.volume_l1, g.pre_px, g.pre_py, g.pre_pz, g.pre_qw, g.pre_qx, g.pre_qy, g.pre_qz, g.px, "
+    "g.py, g.pz, g.qw, g.qx, g.qy, g.qz, g.joint_list_id, g.joint_values, g.n_contacts, "
+    "g.sim_seconds, g.robustness, g.extra FROM grasp_data g JOIN grasp_sets s ON s.id = "
+    "g.set_id JOIN statuses st ON st.id = g.status_id";
+
+// The grasp set of a key bound at ?1 .. ?5.
+constexpr const char* kSetOfKey =
+    "(SELECT id FROM grasp_sets WHERE object = ?1 AND model = ?2 AND hand = ?3 AND grasp = ?4 "
+    "AND mode = ?5)";
+
+static_assert(std::endian::native == std::endian::little,
+              "joint_values are stored as little-endian doubles");
 
 constexpr const char* kBuildColumns =
     "object, model, hand, grasp, mode, grid, cone_edges, materials, parameters, graspx_version, "
@@ -199,10 +261,32 @@ void ValidateRecord(const GraspRecord& r) {
   CheckJsonText(r.extra_json, where + ": extra_json");
 }
 
-std::string JointsJson(const GraspRecord& r) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : r.joints) j[name] = value;
+/// The JSON array of the record's joint names (the key of joint_lists).
+std::string JointNamesJson(const GraspRecord& r) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& [name, value] : r.joints) j.push_back(name);
   return j.dump();
+}
+
+/// The joint values as stored in joint_values: the doubles' bytes, or empty
+/// (stored as NULL) when every value is +0.
+std::string JointValuesBlob(const GraspRecord& r) {
+  bool all_zero = true;
+  for (const auto& [name, value] : r.joints)
+    all_zero = all_zero && value == 0.0 && !std::signbit(value);
+  if (all_zero) return {};
+  std::string blob(8 * r.joints.size(), '\0');
+  for (size_t i = 0; i < r.joints.size(); ++i) {
+    std::memcpy(blob.data() + 8 * i, &r.joints[i].second, 8);
+  }
+  return blob;
+}
+
+/// The 7 stored numbers of a pose (x, y, z, qw, qx, qy, qz).
+std::array<double, 7> PoseNumbers(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::Matrix3d(X.linear())).normalized();
+  const Eigen::Vector3d p = X.translation();
+  return {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
 }
 
 std::vector<std::pair<std::string, double>> ParseJoints(const std::string& text) {
@@ -242,12 +326,9 @@ Eigen::Isometry3d PoseFromColumns(const Stmt& s, int col) {
   return X;
 }
 
-// Binds pose X at parameters first..first+6 (x, y, z, qw, qx, qy, qz).
-void BindPose(Stmt& s, int first, const Eigen::Isometry3d& X) {
-  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::Matrix3d(X.linear())).normalized();
-  const Eigen::Vector3d p = X.translation();
-  s.Bind(first, p.x()).Bind(first + 1, p.y()).Bind(first + 2, p.z());
-  s.Bind(first + 3, q.w()).Bind(first + 4, q.x()).Bind(first + 5, q.y()).Bind(first + 6, q.z());
+// Binds pose numbers at parameters first..first+6.
+void BindPose(Stmt& s, int first, const std::array<double, 7>& pose) {
+  for (int k = 0; k < 7; ++k) s.Bind(first + k, pose[k]);
 }
 
 BuildInfo ReadBuild(const Stmt& s) {
@@ -282,6 +363,12 @@ struct ExperienceDb::Impl {
   bool read_only = false;
   std::unordered_map<std::string, sqlite3_stmt*> cache;
   int transaction_depth = 0;
+  /// A joint_lists row.
+  struct JointList {
+    std::vector<std::string> names;
+    std::string rest;  ///< bytes of the rest values (empty: all 0)
+  };
+  std::unordered_map<long long, JointList> joint_lists;  ///< joint_lists cache
 
   ~Impl() {
     for (auto& [sql, stmt] : cache) sqlite3_finalize(stmt);
@@ -337,34 +424,84 @@ struct ExperienceDb::Impl {
     }
   }
 
+  /// Integer keys of the repeated text (grasp sets, statuses, joint lists)
+  /// looked up or created in the current transaction; valid only within it
+  /// (a rolled-back transaction takes its new keys with it).
+  struct KeyCache {
+    std::map<std::string, long long> sets, statuses, joint_lists;
+  };
+
+  /// The id of the row of `table` whose `columns` hold `values` (created
+  /// when missing), memoised in `memo` under `memo_key`.
+  long long KeyId(const char* table, const std::vector<const char*>& columns,
+                  const std::vector<std::string>& values, std::map<std::string, long long>& memo,
+                  const std::string& memo_key) {
+    const auto it = memo.find(memo_key);
+    if (it != memo.end()) return it->second;
+    std::string cols, params, where;
+    for (size_t i = 0; i < columns.size(); ++i) {
+      const std::string n = "?" + std::to_string(i + 1);
+      cols += (i ? ", " : "") + std::string(columns[i]);
+      params += (i ? ", " : "") + n;
+      where += (i ? " AND " : "") + std::string(columns[i]) + " = " + n;
+    }
+    {
+      Stmt ins = Prepare(std::string("INSERT INTO ") + table + " (" + cols + ") VALUES (" + params +
+                         ") ON CONFLICT DO NOTHING");
+      for (size_t i = 0; i < values.size(); ++i) ins.Bind(static_cast<int>(i + 1), values[i]);
+      ins.Run();
+    }
+    Stmt sel = Prepare(std::string("SELECT id FROM ") + table + " WHERE " + where);
+    for (size_t i = 0; i < values.size(); ++i) sel.Bind(static_cast<int>(i + 1), values[i]);
+    if (!sel.Step()) throw std::runtime_error(std::string("no id in table ") + table);
+    const long long id = sel.Int64(0);
+    memo.emplace(memo_key, id);
+    return id;
+  }
+
   /// Inserts one validated record (inside an open transaction); true if new.
-  bool InsertOne(const GraspRecord& r) {
-    static const std::string sql =
-        std::string(
-            "INSERT INTO grasps (object, model, hand, grasp, mode, i_theta, "
-            "i_phi, i_psi, i_retract, theta, phi, psi, retract, status, "
-            "force_closure, epsilon_l1, volume_l1, px, py, pz, qw, qx, qy, "
-            "qz, pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz, "
-            "joints, n_contacts, sim_seconds, robustness, extra, build_id, "
-            "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-            "?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, "
-            "?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, ?34, "
-            "?35, ?36, (SELECT id FROM builds WHERE object = ?1 AND model = "
-            "?2 AND hand = ?3 AND grasp = ?4 AND mode = ?5), ") +
-        kNow + ") ON CONFLICT (" + kKeyOrder + ") DO NOTHING";
+  bool InsertOne(const GraspRecord& r, KeyCache& keys) {
+    static const std::string sql = std::string(
+        "INSERT INTO grasp_data (set_id, i_theta, i_phi, i_psi, i_retract, theta, phi, psi, "
+        "retract, status_id, force_closure, epsilon_l1, volume_l1, pre_px, pre_py, pre_pz, "
+        "pre_qw, pre_qx, pre_qy, pre_qz, px, py, pz, qw, qx, qy, qz, joint_list_id, "
+        "joint_values, n_contacts, sim_seconds, robustness, extra, created_at) VALUES (?1, ?2, "
+        "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
+        "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, "
+        "CAST(strftime('%s', 'now') AS INTEGER)) ON CONFLICT (set_id, i_theta, i_phi, i_psi, "
+        "i_retract) DO NOTHING");
+    const GraspKey& k = r.key;
+    const long long set_id =
+        KeyId("grasp_sets", {"object", "model", "hand", "grasp", "mode"},
+              {k.object, k.model, k.hand, k.grasp, k.mode}, keys.sets,
+              k.object + '\0' + k.model + '\0' + k.hand + '\0' + k.grasp + '\0' + k.mode);
+    const long long status_id = KeyId("statuses", {"name"}, {r.status}, keys.statuses, r.status);
     bool is_new = false;
     {
       Stmt s = Prepare(sql);
-      const GraspKey& k = r.key;
-      s.Bind(1, k.object).Bind(2, k.model).Bind(3, k.hand).Bind(4, k.grasp).Bind(5, k.mode);
-      s.Bind(6, k.i_theta).Bind(7, k.i_phi).Bind(8, k.i_psi).Bind(9, k.i_retract);
-      s.Bind(10, r.theta).Bind(11, r.phi).Bind(12, r.psi).Bind(13, r.retract);
-      s.Bind(14, r.status).Bind(15, r.force_closure ? 1 : 0);
-      s.Bind(16, r.epsilon_l1).Bind(17, r.volume_l1);
-      BindPose(s, 18, r.X_OH);
-      BindPose(s, 25, r.X_OH_pregrasp);
-      s.Bind(32, JointsJson(r)).Bind(33, static_cast<int>(r.contacts.size()));
-      s.Bind(34, r.sim_seconds).Bind(35, r.robustness).BindTextOrNull(36, r.extra_json);
+      s.Bind(1, set_id);
+      s.Bind(2, k.i_theta).Bind(3, k.i_phi).Bind(4, k.i_psi).Bind(5, k.i_retract);
+      s.Bind(6, r.theta).Bind(7, r.phi).Bind(8, r.psi).Bind(9, r.retract);
+      s.Bind(10, status_id).Bind(11, r.force_closure ? 1 : 0);
+      s.Bind(12, r.epsilon_l1).Bind(13, r.volume_l1);
+      const std::array<double, 7> pre = PoseNumbers(r.X_OH_pregrasp);
+      const std::array<double, 7> fin = PoseNumbers(r.X_OH);
+      BindPose(s, 14, pre);
+      // A final pose bitwise equal to the pre-grasp pose (the hand never
+      // moved: unreachable approaches) is stored as NULLs, and the joint
+      // values of such a row (the preshape, the same in every such row of a
+      // grasp type) as the rest values of its joint list.
+      const bool moved = std::memcmp(pre.data(), fin.data(), sizeof pre) != 0;
+      if (moved) BindPose(s, 21, fin);
+      if (!r.joints.empty()) {
+        std::string values = JointValuesBlob(r);
+        std::string rest;
+        if (!moved) std::swap(values, rest);
+        s.Bind(28, JointListId(JointNamesJson(r), rest, keys));
+        s.BindBlobOrNull(29, values);
+      }
+      s.Bind(30, static_cast<int>(r.contacts.size()));
+      s.Bind(31, r.sim_seconds).Bind(32, r.robustness).BindTextOrNull(33, r.extra_json);
       s.Run();
       is_new = sqlite3_changes(db) == 1;
     }
@@ -385,6 +522,68 @@ struct ExperienceDb::Impl {
     return is_new;
   }
 
+  /// The id of the joint_lists row (names, rest), created when missing.
+  long long JointListId(const std::string& names, const std::string& rest, KeyCache& keys) {
+    const std::string memo_key = names + '\0' + rest;
+    const auto it = keys.joint_lists.find(memo_key);
+    if (it != keys.joint_lists.end()) return it->second;
+    for (const char* sql :
+         {"INSERT INTO joint_lists (names, rest) VALUES (?1, ?2) ON CONFLICT DO NOTHING",
+          "SELECT id FROM joint_lists WHERE names = ?1 AND rest = ?2"}) {
+      Stmt s = Prepare(sql);
+      s.Bind(1, names);
+      s.BindBlob(2, rest);
+      if (s.Step()) return keys.joint_lists.emplace(memo_key, s.Int64(0)).first->second;
+    }
+    throw std::runtime_error("no id in table joint_lists");
+  }
+
+  /// A joint_lists row (cached: rows are never changed).
+  const JointList& JointListOf(long long id) {
+    auto it = joint_lists.find(id);
+    if (it != joint_lists.end()) return it->second;
+    Stmt s = Prepare("SELECT names, rest FROM joint_lists WHERE id = ?1");
+    s.Bind(1, id);
+    JointList list;
+    std::vector<std::string>& names = list.names;
+    if (!s.Step()) throw std::runtime_error("joint_lists has no row " + std::to_string(id));
+    list.rest = std::string(s.Blob(1));
+    const auto j = nlohmann::json::parse(s.Text(0), nullptr, /*allow_exceptions=*/false);
+    if (!j.is_array())
+      throw std::runtime_error("joint_lists row " + std::to_string(id) + " is not a JSON array");
+    for (const auto& name : j) {
+      if (!name.is_string())
+        throw std::runtime_error("joint_lists row " + std::to_string(id) + " has a non-text name");
+      names.push_back(name.get<std::string>());
+    }
+    if (!list.rest.empty() && list.rest.size() != 8 * names.size()) {
+      throw std::runtime_error("joint_lists row " + std::to_string(id) + " has " +
+                               std::to_string(list.rest.size()) + " rest bytes for " +
+                               std::to_string(names.size()) + " joints");
+    }
+    return joint_lists.emplace(id, std::move(list)).first->second;
+  }
+
+  /// The joints stored in columns col (joint_list_id) and col + 1 (joint_values).
+  std::vector<std::pair<std::string, double>> ReadJoints(const Stmt& s, int col) {
+    std::vector<std::pair<std::string, double>> joints;
+    if (s.IsNull(col)) return joints;
+    const JointList& list = JointListOf(s.Int64(col));
+    const std::vector<std::string>& names = list.names;
+    const std::string_view blob = s.IsNull(col + 1) ? std::string_view(list.rest) : s.Blob(col + 1);
+    if (!s.IsNull(col + 1) && blob.size() != 8 * names.size()) {
+      throw std::runtime_error("stored joint_values have " + std::to_string(blob.size()) +
+                               " bytes for " + std::to_string(names.size()) + " joints");
+    }
+    joints.reserve(names.size());
+    for (size_t i = 0; i < names.size(); ++i) {
+      double v = 0.0;
+      if (!blob.empty()) std::memcpy(&v, blob.data() + 8 * i, 8);
+      joints.emplace_back(names[i], v);
+    }
+    return joints;
+  }
+
   std::vector<ContactRecord> LoadContacts(long long grasp_id) {
     std::vector<ContactRecord> out;
     Stmt s = Prepare(
@@ -401,8 +600,8 @@ struct ExperienceDb::Impl {
     return out;
   }
 
-  /// Reads the grasp row at the current step of `s` (columns kGraspColumns).
-  static GraspRecord ReadGrasp(const Stmt& s, long long* id) {
+  /// Reads the grasp row at the current step of `s` (columns kGraspSelect).
+  GraspRecord ReadGrasp(const Stmt& s, long long* id) {
     GraspRecord r;
     *id = s.Int64(0);
     r.key = KeyFromColumns(s, 1);
@@ -414,13 +613,13 @@ struct ExperienceDb::Impl {
     r.force_closure = s.Int(15) != 0;
     r.epsilon_l1 = s.Double(16);
     r.volume_l1 = s.Double(17);
-    r.X_OH = PoseFromColumns(s, 18);
-    r.X_OH_pregrasp = PoseFromColumns(s, 25);
-    r.joints = ParseJoints(s.Text(32));
-    // column 33: n_contacts (the contacts themselves are loaded on demand)
-    r.sim_seconds = s.IsNull(34) ? 0.0 : s.Double(34);
-    r.robustness = s.OptDouble(35);
-    r.extra_json = s.Text(36);
+    r.X_OH_pregrasp = PoseFromColumns(s, 18);
+    r.X_OH = s.IsNull(25) ? r.X_OH_pregrasp : PoseFromColumns(s, 25);
+    r.joints = ReadJoints(s, 32);
+    // column 34: n_contacts (the contacts themselves are loaded on demand)
+    r.sim_seconds = s.IsNull(35) ? 0.0 : s.Double(35);
+    r.robustness = s.OptDouble(36);
+    r.extra_json = s.Text(37);
     return r;
   }
 
@@ -433,19 +632,20 @@ struct ExperienceDb::Impl {
       params->push_back(*v);
       where += std::string(" AND ") + col + " = ?" + std::to_string(params->size());
     };
-    add("object", f.object);
-    add("model", f.model);
-    add("hand", f.hand);
-    add("grasp", f.grasp);
-    add("mode", f.mode);
-    add("status", f.status);
-    if (f.force_closure_only) where += " AND force_closure = 1";
+    add("s.object", f.object);
+    add("s.model", f.model);
+    add("s.hand", f.hand);
+    add("s.grasp", f.grasp);
+    add("s.mode", f.mode);
+    add("st.name", f.status);
+    // The literal term lets the planner use the partial (force-closure) indices.
+    if (f.force_closure_only) where += " AND g.force_closure = 1";
     std::string order;
     if (with_order) {
       if (f.order_by == "epsilon_l1" || f.order_by == "volume_l1" || f.order_by == "robustness") {
         // SQLite sorts NULL before any value, so DESC puts NULL last (and
         // "NULLS LAST" would keep the planner from using the index order).
-        order = " ORDER BY " + f.order_by + " DESC, " + kKeyOrder;
+        order = " ORDER BY g." + f.order_by + " DESC, " + kKeyOrder;
       } else if (f.order_by == "key" || f.order_by.empty()) {
         order = std::string(" ORDER BY ") + kKeyOrder;
       } else {
@@ -598,18 +798,22 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
   }
   // Every table of the schema must be there (a file whose header is right
   // but whose tables were dropped is not a database of this schema).
-  for (const char* table : {"objects", "hands", "builds", "grasps", "contacts"}) {
+  const std::pair<const char*, const char*> parts[] = {
+      {"table", "objects"},    {"table", "hands"},    {"table", "builds"},
+      {"table", "grasp_sets"}, {"table", "statuses"}, {"table", "joint_lists"},
+      {"table", "grasp_data"}, {"table", "contacts"}, {"view", "grasps"}};
+  for (const auto& [type, name] : parts) {
     stmt = nullptr;
     bool found = false;
-    if (sqlite3_prepare_v2(impl.db,
-                           "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?1", -1,
+    if (sqlite3_prepare_v2(impl.db, "SELECT 1 FROM sqlite_schema WHERE type = ?1 AND name = ?2", -1,
                            &stmt, nullptr) == SQLITE_OK) {
-      sqlite3_bind_text(stmt, 1, table, -1, SQLITE_STATIC);
+      sqlite3_bind_text(stmt, 1, type, -1, SQLITE_STATIC);
+      sqlite3_bind_text(stmt, 2, name, -1, SQLITE_STATIC);
       found = sqlite3_step(stmt) == SQLITE_ROW;
     }
     sqlite3_finalize(stmt);
     if (!found) {
-      throw core::InputError("experience database " + Quoted(impl.path) + ": table " + table +
+      throw core::InputError("experience database " + Quoted(impl.path) + ": " + type + " " + name +
                              " is missing");
     }
   }
@@ -720,15 +924,8 @@ void ExperienceDb::RecordBuild(const BuildInfo& b) {
     s.BindTextOrNull(17, b.state).Bind(18, b.expected);
     s.Run();
   }
-  {
-    // Link grasps stored before their build was recorded.
-    Stmt s = impl_->Prepare(
-        "UPDATE grasps SET build_id = (SELECT id FROM builds WHERE object = ?1 AND model = ?2 AND "
-        "hand = ?3 AND grasp = ?4 AND mode = ?5) WHERE build_id IS NULL AND object = ?1 AND "
-        "model = ?2 AND hand = ?3 AND grasp = ?4 AND mode = ?5");
-    s.Bind(1, b.object).Bind(2, b.model).Bind(3, b.hand).Bind(4, b.grasp).Bind(5, b.mode);
-    s.Run();
-  }
+  // Grasps stored before their build was recorded are linked by the view
+  // (build_id joins on the five key columns), nothing to update.
   tx.Commit();
 }
 
@@ -823,8 +1020,8 @@ std::set<std::tuple<int, int, int, int>> ExperienceDb::ExistingKeys(const std::s
                                                                     const std::string& mode) const {
   std::set<std::tuple<int, int, int, int>> keys;
   Stmt s = impl_->Prepare(
-      "SELECT i_theta, i_phi, i_psi, i_retract FROM grasps WHERE object = ?1 AND model = ?2 AND "
-      "hand = ?3 AND grasp = ?4 AND mode = ?5");
+      std::string("SELECT i_theta, i_phi, i_psi, i_retract FROM grasp_data WHERE set_id = ") +
+      kSetOfKey);
   s.Bind(1, object).Bind(2, model).Bind(3, hand).Bind(4, grasp).Bind(5, mode);
   while (s.Step()) keys.emplace(s.Int(0), s.Int(1), s.Int(2), s.Int(3));
   return keys;
@@ -835,8 +1032,9 @@ int ExperienceDb::InsertBatch(const std::vector<GraspRecord>& records) {
   for (const auto& r : records) ValidateRecord(r);
   if (records.empty()) return 0;
   Transaction tx(*impl_);
+  Impl::KeyCache keys;
   int added = 0;
-  for (const auto& r : records) added += impl_->InsertOne(r) ? 1 : 0;
+  for (const auto& r : records) added += impl_->InsertOne(r, keys) ? 1 : 0;
   tx.Commit();
   return added;
 }
@@ -845,11 +1043,11 @@ void ExperienceDb::ForEachGrasp(const GraspFilter& filter,
                                 const std::function<void(const GraspRecord&)>& visit) const {
   std::vector<std::string> params;
   const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/true);
-  Stmt s = impl_->PrepareOwned(std::string("SELECT ") + kGraspColumns + " FROM grasps" + tail);
+  Stmt s = impl_->PrepareOwned(kGraspSelect + tail);
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   while (s.Step()) {
     long long id = 0;
-    GraspRecord r = Impl::ReadGrasp(s, &id);
+    GraspRecord r = impl_->ReadGrasp(s, &id);
     if (filter.with_contacts) r.contacts = impl_->LoadContacts(id);
     visit(r);
   }
@@ -860,9 +1058,12 @@ void ExperienceDb::ForEachGraspSummary(
   std::vector<std::string> params;
   const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/true);
   Stmt s = impl_->PrepareOwned(
-      "SELECT object, model, hand, grasp, mode, i_theta, i_phi, i_psi, i_retract, theta, phi, "
-      "psi, retract, force_closure, epsilon_l1, volume_l1, robustness, px, py, pz, qw, qx, qy, "
-      "qz, pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz, joints FROM grasps" +
+      "SELECT s.object, s.model, s.hand, s.grasp, s.mode, g.i_theta, g.i_phi, g.i_psi, "
+      "g.i_retract, g.theta, g.phi, g.psi, g.retract, g.force_closure, g.epsilon_l1, "
+      "g.volume_l1, g.robustness, g.px, g.py, g.pz, g.qw, g.qx, g.qy, g.qz, g.pre_px, g.pre_py, "
+      "g.pre_pz, g.pre_qw, g.pre_qx, g.pre_qy, g.pre_qz, g.joint_list_id, g.joint_values FROM "
+      "grasp_data g JOIN grasp_sets s ON s.id = g.set_id JOIN statuses st ON st.id = "
+      "g.status_id" +
       tail);
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   GraspSummary g;
@@ -876,9 +1077,9 @@ void ExperienceDb::ForEachGraspSummary(
     g.epsilon_l1 = s.Double(14);
     g.volume_l1 = s.Double(15);
     g.robustness = s.OptDouble(16);
-    g.X_OH = PoseFromColumns(s, 17);
     g.X_OH_pregrasp = PoseFromColumns(s, 24);
-    g.joints_json = s.Text(31);
+    g.X_OH = s.IsNull(17) ? g.X_OH_pregrasp : PoseFromColumns(s, 17);
+    g.joints = impl_->ReadJoints(s, 31);
     if (!visit(g)) return;
   }
 }
@@ -898,15 +1099,14 @@ std::vector<GraspRecord> ExperienceDb::LoadGrasps(const GraspFilter& filter) con
 }
 
 std::optional<GraspRecord> ExperienceDb::FindGrasp(const GraspKey& key, bool with_contacts) const {
-  Stmt s = impl_->Prepare(std::string("SELECT ") + kGraspColumns +
-                          " FROM grasps WHERE object = ?1 AND model = ?2 AND hand = ?3 AND "
-                          "grasp = ?4 AND mode = ?5 AND i_theta = ?6 AND i_phi = ?7 AND i_psi = "
-                          "?8 AND i_retract = ?9");
+  Stmt s = impl_->Prepare(std::string(kGraspSelect) + " WHERE g.set_id = " + kSetOfKey +
+                          " AND g.i_theta = ?6 AND g.i_phi = ?7 AND g.i_psi = ?8 AND "
+                          "g.i_retract = ?9");
   s.Bind(1, key.object).Bind(2, key.model).Bind(3, key.hand).Bind(4, key.grasp).Bind(5, key.mode);
   s.Bind(6, key.i_theta).Bind(7, key.i_phi).Bind(8, key.i_psi).Bind(9, key.i_retract);
   if (!s.Step()) return std::nullopt;
   long long id = 0;
-  GraspRecord r = Impl::ReadGrasp(s, &id);
+  GraspRecord r = impl_->ReadGrasp(s, &id);
   if (with_contacts) r.contacts = impl_->LoadContacts(id);
   return r;
 }
@@ -914,7 +1114,10 @@ std::optional<GraspRecord> ExperienceDb::FindGrasp(const GraspKey& key, bool wit
 long long ExperienceDb::CountGrasps(const GraspFilter& filter) const {
   std::vector<std::string> params;
   const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/false);
-  Stmt s = impl_->Prepare("SELECT count(*) FROM (SELECT 1 FROM grasps" + tail + ")");
+  Stmt s = impl_->Prepare(
+      "SELECT count(*) FROM (SELECT 1 FROM grasp_data g JOIN grasp_sets s ON s.id = g.set_id JOIN "
+      "statuses st ON st.id = g.status_id" +
+      tail + ")");
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   s.Step();
   return s.Int64(0);
@@ -935,10 +1138,9 @@ int ExperienceDb::UpdateRobustness(const std::vector<std::pair<GraspKey, double>
   Transaction tx(*impl_);
   int updated = 0;
   for (const auto& [key, value] : values) {
-    Stmt s = impl_->Prepare(
-        "UPDATE grasps SET robustness = ?10 WHERE object = ?1 AND model = ?2 AND hand = ?3 AND "
-        "grasp = ?4 AND mode = ?5 AND i_theta = ?6 AND i_phi = ?7 AND i_psi = ?8 AND "
-        "i_retract = ?9");
+    Stmt s = impl_->Prepare(std::string("UPDATE grasp_data SET robustness = ?10 WHERE set_id = ") +
+                            kSetOfKey +
+                            " AND i_theta = ?6 AND i_phi = ?7 AND i_psi = ?8 AND i_retract = ?9");
     s.Bind(1, key.object).Bind(2, key.model).Bind(3, key.hand).Bind(4, key.grasp);
     s.Bind(5, key.mode).Bind(6, key.i_theta).Bind(7, key.i_phi).Bind(8, key.i_psi);
     s.Bind(9, key.i_retract).Bind(10, value);
@@ -967,6 +1169,7 @@ std::vector<int> ExperienceDb::MergeFrom(const std::vector<std::filesystem::path
   }
   std::vector<int> added;
   Transaction tx(*impl_);
+  Impl::KeyCache keys;
   for (const auto& src : sources) {
     for (const ObjectInfo& o : src.Objects()) {
       Stmt s = impl_->Prepare(
@@ -1001,7 +1204,7 @@ std::vector<int> ExperienceDb::MergeFrom(const std::vector<std::filesystem::path
     GraspFilter all;
     all.order_by = "key";
     all.with_contacts = true;
-    src.ForEachGrasp(all, [&](const GraspRecord& r) { n += impl_->InsertOne(r) ? 1 : 0; });
+    src.ForEachGrasp(all, [&](const GraspRecord& r) { n += impl_->InsertOne(r, keys) ? 1 : 0; });
     added.push_back(n);
   }
   tx.Commit();

@@ -67,6 +67,20 @@ class Stmt {
     Check(sqlite3_bind_null(stmt_, i));
     return *this;
   }
+  /// Bytes as a BLOB; empty is bound as NULL.
+  Stmt& BindBlobOrNull(int i, std::string_view bytes) {
+    if (bytes.empty()) return BindNull(i);
+    Check(sqlite3_bind_blob(stmt_, i, bytes.data(), static_cast<int>(bytes.size()),
+                            SQLITE_TRANSIENT));
+    return *this;
+  }
+  /// Bytes as a BLOB (empty: a zero-length BLOB, not NULL).
+  Stmt& BindBlob(int i, std::string_view bytes) {
+    Check(bytes.empty() ? sqlite3_bind_zeroblob(stmt_, i, 0)
+                        : sqlite3_bind_blob(stmt_, i, bytes.data(), static_cast<int>(bytes.size()),
+                                            SQLITE_TRANSIENT));
+    return *this;
+  }
   /// Empty text is bound as NULL.
   Stmt& BindTextOrNull(int i, const std::string& text) {
     if (text.empty()) return BindNull(i);
@@ -92,6 +106,12 @@ class Stmt {
     const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col));
     if (!p) return {};
     return std::string(p, static_cast<size_t>(sqlite3_column_bytes(stmt_, col)));
+  }
+  /// The bytes of a BLOB (empty for NULL), valid until the next step.
+  std::string_view Blob(int col) const {
+    const void* p = sqlite3_column_blob(stmt_, col);
+    if (!p) return {};
+    return {static_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, col))};
   }
   int Int(int col) const { return sqlite3_column_int(stmt_, col); }
   long long Int64(int col) const { return sqlite3_column_int64(stmt_, col); }

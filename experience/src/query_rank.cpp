@@ -19,7 +19,7 @@ planner::StoredGrasp ToStoredGrasp(const Candidate& c, const Search& s) {
   g.retract = c.record.retract;
   g.q_preshape = s.q_preshape;
   g.q_final = s.q_preshape;
-  for (const auto& [name, value] : database::ParseJointsJson(c.record.joints_json)) {
+  for (const auto& [name, value] : c.record.joints) {
     const int j = s.hand->FindJoint(name);
     if (j >= 0 && std::isfinite(value)) g.q_final(j) = value;
   }

@@ -64,8 +64,9 @@ std::string SqlText(const std::string& db, const std::string& sql) {
 // The outcome columns of every grasp, in key order (no timings, no ids).
 const char* kOutcomes =
     "SELECT object, model, hand, grasp, mode, i_theta, i_phi, i_psi, i_retract, theta, phi, psi, "
-    "retract, status, force_closure, epsilon_l1, volume_l1, px, py, pz, qw, qx, qy, qz, joints, "
-    "n_contacts FROM grasps ORDER BY object, model, hand, grasp, mode, i_theta, i_phi, i_psi, "
+    "retract, status, force_closure, epsilon_l1, volume_l1, px, py, pz, qw, qx, qy, qz, "
+    "joint_names, hex(joint_values), n_contacts FROM grasps ORDER BY object, model, hand, grasp, "
+    "mode, i_theta, i_phi, i_psi, "
     "i_retract";
 
 TEST(BuildCli, SeedGridsGiveTheirRowCounts) {

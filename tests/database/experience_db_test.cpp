@@ -113,20 +113,24 @@ TEST(ExperienceDb, CreatesSchemaWithDocumentedColumns) {
   for (const auto& row : raw.Rows("SELECT name FROM pragma_table_info('grasps')")) {
     columns.insert(row[0]);
   }
-  for (const char* c : {"object",        "model",      "hand",       "grasp",   "theta",
-                        "phi",           "psi",        "retract",    "mode",    "status",
-                        "force_closure", "epsilon_l1", "volume_l1",  "i_theta", "i_phi",
-                        "i_psi",         "i_retract",  "px",         "qw",      "pre_px",
-                        "pre_qz",        "joints",     "robustness", "extra",   "build_id"}) {
+  for (const char* c :
+       {"object",    "model",    "hand",       "grasp",       "theta",         "phi",
+        "psi",       "retract",  "mode",       "status",      "force_closure", "epsilon_l1",
+        "volume_l1", "i_theta",  "i_phi",      "i_psi",       "i_retract",     "px",
+        "qw",        "pre_px",   "pre_qz",     "joint_names", "joint_values",  "robustness",
+        "extra",     "build_id", "created_at", "n_contacts"}) {
     EXPECT_TRUE(columns.count(c)) << c;
   }
-  for (const char* t : {"grasps", "contacts", "objects", "hands", "builds", "meta"}) {
+  for (const char* t : {"grasp_data", "grasp_sets", "statuses", "joint_lists", "contacts",
+                        "objects", "hands", "builds", "meta"}) {
     EXPECT_EQ(raw.Scalar(std::string("SELECT count(*) FROM sqlite_schema WHERE type='table' AND "
                                      "name='") +
                          t + "'"),
               1)
         << t;
   }
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM sqlite_schema WHERE type='view' AND name='grasps'"),
+            1);
   // At rest (the last writer closed it) in rollback-journal mode: readers
   // create no -wal and -shm files.
   EXPECT_EQ(raw.Rows("PRAGMA journal_mode")[0][0], "delete");
@@ -153,6 +157,11 @@ TEST(ExperienceDb, RoundTripsAllFields) {
   records[3].extra_json = R"({"displacement": [0.001, 0.0, -0.002], "final_grasp_force": 9.5})";
   ASSERT_TRUE(records[4].robustness.has_value());
   ASSERT_FALSE(records[5].robustness.has_value());
+  // Compact storage: a hand that never moved (final pose = pre-grasp pose,
+  // joints = the rest values of the joint list), all-zero joints.
+  records[6].X_OH = records[6].X_OH_pregrasp;
+  records[7].X_OH = records[7].X_OH_pregrasp;
+  for (auto& [name, value] : records[8].joints) value = 0.0;
   EXPECT_EQ(db.InsertBatch(records), 30);
   for (const auto& r : records) {
     const auto found = db.FindGrasp(r.key);
@@ -172,9 +181,22 @@ TEST(ExperienceDb, RoundTripsAllFields) {
   EXPECT_EQ(raw.Scalar("SELECT count(*) FROM contacts"), n_contacts);
   EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasps WHERE epsilon_l1 IS NULL"), 1);
   EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasps WHERE mode = 'dynamic'"), 1);
-  EXPECT_EQ(raw.Rows("SELECT json_extract(joints, '$.f2') FROM grasps WHERE i_theta = 0 AND "
-                     "i_phi = 0 AND i_psi = 0 AND i_retract = 0")[0][0],
-            "0.5");
+  // Joints: the names once per list, the values as little-endian doubles
+  // (0.5 = 0x3FE0000000000000).
+  EXPECT_EQ(raw.Rows("SELECT json_extract(joint_names, '$[1]'), hex(substr(joint_values, 9, 8)) "
+                     "FROM grasps WHERE i_theta = 0 AND i_phi = 0 AND i_psi = 0 AND "
+                     "i_retract = 0")[0],
+            (std::vector<std::string>{"f2", "000000000000E03F"}));
+  // Three lists of the same names: the moved rows' (no rest values), and
+  // the rest values of records 6 and of 7, whose final pose and joints are
+  // not stored again. NULL joint_values: 2 (no joints), 6, 7, 8 (all 0).
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM joint_lists"), 3);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasp_data WHERE px IS NULL"), 2);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasp_data WHERE joint_values IS NULL"), 4);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasps WHERE joint_values IS NULL"), 2);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasps WHERE px = pre_px AND qz = pre_qz"), 2);
+  // created_at reads as ISO-8601 UTC.
+  EXPECT_EQ(raw.Rows("SELECT created_at FROM grasps LIMIT 1")[0][0].size(), 20u);
   // The stored quaternion is unit and gives back the rotation.
   const auto q = raw.Rows(
       "SELECT qw, qx, qy, qz FROM grasps WHERE i_theta = 1 AND i_phi = 0 "
@@ -514,13 +536,28 @@ TEST(ExperienceDb, RejectsForeignAndBrokenFiles) {
     EXPECT_EQ(other.Scalar("SELECT count(*) FROM sqlite_schema"), 1);  // untouched
   }
   // A graspx database of another schema version.
-  { ExperienceDb::Open(dir / "v2.db", OpenMode::kReadWrite).InsertBatch(MakeRecords(0, 3)); }
+  { ExperienceDb::Open(dir / "v9.db", OpenMode::kReadWrite).InsertBatch(MakeRecords(0, 3)); }
   {
-    RawDb raw(dir / "v2.db");
-    raw.Exec("PRAGMA user_version = 2");
+    RawDb raw(dir / "v9.db");
+    raw.Exec("PRAGMA user_version = 9");
   }
-  ExpectInvalid(dir / "v2.db", OpenMode::kReadOnly, "schema version 2");
-  ExpectInvalid(dir / "v2.db", OpenMode::kReadWrite, "schema version 2");
+  ExpectInvalid(dir / "v9.db", OpenMode::kReadOnly, "schema version 9");
+  ExpectInvalid(dir / "v9.db", OpenMode::kReadWrite, "schema version 9");
+  // A database of schema 1 (text keys and JSON joints in every row) is
+  // refused, not read or changed.
+  {
+    RawDb raw(dir / "v1.db", /*create=*/true);
+    raw.Exec(
+        "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL); INSERT INTO meta VALUES "
+        "('application', 'graspx'), ('schema_version', '1'); CREATE TABLE grasps (id INTEGER "
+        "PRIMARY KEY, object TEXT, joints TEXT); INSERT INTO grasps VALUES (1, 'mug', '{}'); "
+        "PRAGMA application_id = 1196577616; PRAGMA user_version = 1");
+  }
+  const std::string v1 = ReadFile(dir / "v1.db");
+  ExpectInvalid(dir / "v1.db", OpenMode::kReadOnly,
+                "schema version 1; this graspx reads version 2");
+  ExpectInvalid(dir / "v1.db", OpenMode::kReadWrite, "schema version 1");
+  EXPECT_EQ(ReadFile(dir / "v1.db"), v1);
   // Header right but meta table missing.
   { ExperienceDb::Open(dir / "nometa.db", OpenMode::kReadWrite); }
   {

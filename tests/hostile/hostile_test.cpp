@@ -370,7 +370,7 @@ const std::vector<BrokenDb>& BrokenDbs() {
       {"grasps_table_dropped",
        [](const fs::path& p, const fs::path& good) {
          fs::copy_file(good, p);
-         Sql(p, "DROP TABLE grasps");
+         Sql(p, "DROP VIEW grasps");
        },
        "broken.db"},
       {"pages_zeroed",

@@ -28,7 +28,7 @@
 namespace graspx::database {
 
 /// Schema version stored in `PRAGMA user_version` and table `meta`.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 /// `PRAGMA application_id` of graspx databases ("GRSP").
 inline constexpr int kApplicationId = 0x47525350;
 
@@ -48,8 +48,8 @@ struct GraspFilter {
   bool with_contacts = false;  ///< also load each grasp's contacts
 };
 
-/// Parses the joints JSON text of GraspSummary::joints_json into (name,
-/// value) pairs in stored order (non-numbers become NaN).
+/// Parses a joints JSON object text ({name: value}, as `export` writes it)
+/// into (name, value) pairs in order (non-numbers become NaN).
 /// @throws std::invalid_argument when the text is not a JSON object.
 std::vector<std::pair<std::string, double>> ParseJointsJson(const std::string& text);
 

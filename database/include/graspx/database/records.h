@@ -71,8 +71,7 @@ struct GraspRecord {
 };
 
 /// The retrieval fields of a stored grasp (what a query ranks and tests):
-/// no contacts, no extra JSON, and the joints left as the stored JSON text
-/// (parse them with ParseJointsJson only for the rows that need them).
+/// no contacts, no extra JSON.
 struct GraspSummary {
   GraspKey key;
   double theta = 0.0, phi = 0.0, psi = 0.0;  ///< approach (rad), as in GraspRecord
@@ -83,7 +82,8 @@ struct GraspSummary {
   std::optional<double> robustness;
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();           ///< final hand base pose in O
   Eigen::Isometry3d X_OH_pregrasp = Eigen::Isometry3d::Identity();  ///< approach start in O
-  std::string joints_json;  ///< the stored joints: a JSON object {name: value}
+  /// Final joint angles (rad, or m for prismatic joints), in the hand's joint order.
+  std::vector<std::pair<std::string, double>> joints;
 };
 
 /// Metadata of one (object, model, hand, grasp, mode) build: table `builds`.
