@@ -1,8 +1,14 @@
 // Reference wrench-space metrics from a full 6-D hull (libqhull_r, reentrant).
 //
 // Options: "qhull Qt" (default merging of qhull in 6-D, i.e. C-0 and Qx, then
-// triangulated output). Qhull's own errors (flat or degenerate input) are
-// trapped by qh_new_qhull's setjmp and give the defined zero result. Nothing
+// triangulated output). Qhull's own errors are trapped by qh_new_qhull's
+// setjmp. Flat or singular input gives the defined zero result. A wide-merge
+// or topology error (qhull's sanity checks after merging nearly coplanar
+// facets: the many coplanar wrenches of parallel contacts on a box face
+// trigger them, e.g. a Barrett wrap of the rice box) is retried once with
+// "Q12" (allow wide merges), which then gives the hull; only if that fails
+// too is the result zero. Without the retry such a closed grasp (epsilon
+// 0.0857, tests/planner/quality_test.cpp) came out as "not closed". Nothing
 // is printed: qhull's error stream is /dev/null, its output stream unused.
 #include <cmath>
 #include <cstdio>
@@ -36,8 +42,17 @@ QhullResult QhullMetrics(const std::vector<Vector6d>& wrenches, bool compute_vol
   qhT* qh = &qh_storage;
   qh_zero(qh, devnull);
   char options[] = "qhull Qt";
-  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(wrenches.size()), points.data(), False,
-                                    options, nullptr, devnull);
+  int exitcode = qh_new_qhull(qh, 6, static_cast<int>(wrenches.size()), points.data(), False,
+                              options, nullptr, devnull);
+  if (exitcode == qh_ERRprec || exitcode == qh_ERRtopology || exitcode == qh_ERRwide) {
+    qh_freeqhull(qh, !qh_ALL);
+    int curlong = 0, totlong = 0;
+    qh_memfreeshort(qh, &curlong, &totlong);
+    qh_zero(qh, devnull);
+    char wide_options[] = "qhull Qt Q12";
+    exitcode = qh_new_qhull(qh, 6, static_cast<int>(wrenches.size()), points.data(), False,
+                            wide_options, nullptr, devnull);
+  }
   if (exitcode == 0) {
     double min_dist = std::numeric_limits<double>::infinity();
     int count = 0;

@@ -280,6 +280,48 @@ struct Generator {
   }
 };
 
+// Regression (found by a robustness sweep at zero pose error): a Barrett
+// wrap of the rice box, 65 x 140 x 200 mm, with pairs of contacts of one
+// normal on a vertical edge and on both side faces. Its 56 edge wrenches
+// make the expanding polytope fail its convexity audit, and the qhull
+// fallback then met qhull's wide-merge error ("QH6271 ... dupridge"), which
+// gave "not closed". The same grasp from the pose before a quaternion round
+// trip (normals 1e-12 apart) is closed with epsilon 0.0857; both must be.
+TEST(Quality, CoplanarBoxContactsFromAWrapAreClosed) {
+  const auto contact = [](Eigen::Vector3d p, Eigen::Vector3d n, double mu) {
+    Contact c;
+    c.p_OC = p;
+    c.n_OC = n;
+    c.mu = mu;
+    return c;
+  };
+  const Eigen::Vector3d n_edge_a(-0.092268359463340277, 0.99573417629503091, -2.7755575615566209e-13);
+  const Eigen::Vector3d n_edge_b(-0.092268359463289276, 0.9957341762950358, 2.7755575615550871e-13);
+  const std::vector<Contact> cs = {
+      contact({0.032500000000000001, -0.070000000000000007, 0.11249999999999988}, n_edge_a, 1.0),
+      contact({0.032500000000000001, -0.070000000000000007, 0.1374999999999999}, n_edge_a, 1.0),
+      contact({0.032500000000000001, 0.016736968828568066, 0.12499999999999983}, {-1, 0, 0}, 0.4),
+      contact({0.032500000000000001, -0.070000000000000007, 0.062499999999999889}, n_edge_b, 1.0),
+      contact({0.032500000000000001, -0.070000000000000007, 0.087499999999999897}, n_edge_b, 1.0),
+      contact({0.032500000000000001, 0.016736968828568038, 0.074999999999999831}, {-1, 0, 0}, 0.4),
+      contact({-0.032500000000000001, 0.0083863735122955939, 0.099999999999999784}, {1, 0, 0}, 0.4),
+  };
+  WrenchSpaceParams params;
+  params.p_OCenter = Eigen::Vector3d(0, 0, 0.1);
+  params.torque_scale = 0.12631805096659782;
+  // The value the expanding polytope converges to on the neighbouring pose
+  // and that qhull with wide merges allowed gives here.
+  const double kEpsilon = 0.08566412095;
+  for (Method m : {Method::kFast, Method::kQhull}) {
+    const QualityResult r = EvaluateGrasp(cs, params, Metrics::kEpsilon, m);
+    EXPECT_TRUE(r.force_closure) << static_cast<int>(m);
+    EXPECT_NEAR(r.epsilon_l1, kEpsilon, 1e-9) << static_cast<int>(m);
+  }
+  const QhullResult q = QhullMetrics(ContactWrenches(cs, params), true);
+  EXPECT_TRUE(q.force_closure);
+  EXPECT_GT(q.volume_l1, 0.0);
+}
+
 TEST(Quality, FastMatchesQhullOnRandomSets) {
   Generator gen(20261212);
   int closed = 0, open = 0, total = 0, fallbacks = 0;
