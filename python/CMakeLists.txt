@@ -19,7 +19,11 @@ endif()
 message(STATUS "graspx: Python module for ${Python_EXECUTABLE} (${Python_VERSION})")
 
 file(GLOB python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(graspx_python MODULE ${python_sources})
+# NO_EXTRAS: no link-time optimisation. LTO compiles the bindings a second
+# time in a serial link step (lto-wrapper warned of it in every build), and
+# there is little to gain: the module only converts and forwards to the
+# shared graspx libraries.
+pybind11_add_module(graspx_python MODULE NO_EXTRAS ${python_sources})
 target_link_libraries(graspx_python PRIVATE graspx::experience nlohmann_json::nlohmann_json)
 target_compile_options(graspx_python PRIVATE ${GRASPX_WARNINGS})
 target_compile_definitions(graspx_python PRIVATE GRASPX_VERSION="${PROJECT_VERSION}")
