@@ -24,13 +24,32 @@ endforeach()
 graspx_add_fuzzer(object object_fuzz.cpp DEPS graspx::objects)
 graspx_add_fuzzer(hand_json hand_json_fuzz.cpp DEPS graspx::hands)
 graspx_add_fuzzer(urdf urdf_fuzz.cpp DEPS graspx::hands)
-# Inputs read inside a command: run the command in process (cli_harness.h).
-graspx_add_fuzzer(quality quality_fuzz.cpp DEPS graspx_cli)
-graspx_add_fuzzer(scene scene_fuzz.cpp DEPS graspx_cli)
+
+# The use-case library's readers (scene file, manifest, quality input),
+# compiled from experience/'s sources without the rest of graspx_experience,
+# which links the dynamics (Bullet) and database libraries that these readers
+# never call: stage 20 builds only what its targets run. The one dynamics
+# function on the way (ParseControlLaw, from experience/src/inputs.cpp) comes
+# with its file. A reader that starts calling more of experience/ fails to
+# link here: add the file it calls.
+add_library(graspx_fuzz_readers STATIC
+  ${PROJECT_SOURCE_DIR}/experience/src/scene_file.cpp
+  ${PROJECT_SOURCE_DIR}/experience/src/manifest.cpp
+  ${PROJECT_SOURCE_DIR}/experience/src/quality.cpp
+  ${PROJECT_SOURCE_DIR}/experience/src/inputs.cpp
+  ${PROJECT_SOURCE_DIR}/dynamics/src/grasp_controller.cpp)
+target_include_directories(graspx_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/experience/include
+                                                      ${PROJECT_SOURCE_DIR}/dynamics/include)
+target_link_libraries(graspx_fuzz_readers PUBLIC graspx::core graspx::objects graspx::hands
+                                                 graspx::planner nlohmann_json::nlohmann_json)
+target_compile_options(graspx_fuzz_readers PRIVATE ${GRASPX_WARNINGS})
+graspx_add_fuzzer(scene scene_fuzz.cpp DEPS graspx_fuzz_readers)
+graspx_add_fuzzer(manifest manifest_fuzz.cpp DEPS graspx_fuzz_readers)
+graspx_add_fuzzer(quality quality_fuzz.cpp DEPS graspx_fuzz_readers)
 
 set(fuzzers)
 foreach(ext obj stl ply off dae gltf glb)
   list(APPEND fuzzers fuzz_mesh_${ext})
 endforeach()
-add_custom_target(fuzzers DEPENDS ${fuzzers} fuzz_object fuzz_hand_json fuzz_urdf fuzz_quality
-                                  fuzz_scene)
+add_custom_target(fuzzers DEPENDS ${fuzzers} fuzz_object fuzz_hand_json fuzz_urdf fuzz_scene
+                                  fuzz_manifest fuzz_quality)

@@ -3,12 +3,11 @@
 /// Shared by the libFuzzer targets: the input as a file (the loaders read
 /// paths), and the error contract of interface.md as an oracle.
 ///
-/// Contract: malformed input is reported by an exception that `graspx`
-/// prints as `graspx: error:` and exit 2 (core::InputError,
-/// std::invalid_argument, or
-/// nlohmann::json::exception, see cli/src/main.cpp). Any other exception
-/// would become exit 1 ("internal"), a crash or hang is a signal: the
-/// fuzzer reports all of those (abort with the exception's message).
+/// Contract: malformed input is reported by core::InputError, which `graspx`
+/// prints as `graspx: error:` with exit 2 (cli/src/main.cpp). Any other
+/// exception (std::invalid_argument and nlohmann::json::exception included)
+/// would become exit 1 ("internal"), a crash or hang is a signal: the fuzzer
+/// reports all of those (abort with the exception's type and message).
 #include <unistd.h>
 
 #include <cstdint>
@@ -17,10 +16,8 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
+#include <typeinfo>
 
 #include "graspx/core/input_error.h"
 
@@ -68,8 +65,6 @@ void ExpectCleanError(F&& load) {
   try {
     load();
   } catch (const core::InputError&) {
-  } catch (const std::invalid_argument&) {
-  } catch (const nlohmann::json::exception&) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz: not an input error (graspx would exit 1): %s: %s\n",
                  typeid(e).name(), e.what());

@@ -1,17 +1,22 @@
 // Fuzz target: the input of `graspx quality --input FILE` (contact sets or
-// wrench sets, shared/reference/quality.md), both metrics, run in process.
+// wrench sets, shared/reference/quality.md), evaluated as the command does
+// (experience::EvaluateQuality) with both metrics, once with each epsilon_l1
+// method (fast and qhull).
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
-#include "cli_harness.h"
 #include "fuzz_util.h"
+#include "graspx/core/json_reader.h"
+#include "graspx/experience/quality.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const bool silenced = (graspx::fuzz::SilenceCommandOutput(), true);
-  (void)silenced;
-  const auto path = graspx::fuzz::WriteInput("input.quality.json", data, size);
+  const std::string text(reinterpret_cast<const char*>(data), size);
   graspx::fuzz::ExpectCleanError([&] {
-    graspx::fuzz::RunCommand({"quality", "--input", path.string(), "--json"});
+    const auto doc = graspx::core::JsonDocument::Parse(text, "input.quality.json");
+    for (const char* method : {"fast", "qhull"}) {
+      graspx::experience::EvaluateQuality(doc, {"epsilon_l1,volume_l1", method});
+    }
   });
   return 0;
 }

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "fuzz_util.h"
 #include "graspx/hands/library.h"
 

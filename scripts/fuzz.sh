@@ -41,7 +41,7 @@ declare -A seeds=(
   [scene]="*.scene.json" [manifest]="*.manifest.*" [quality]="*.quality.json"
 )
 all_targets=(mesh_obj mesh_stl mesh_ply mesh_off mesh_dae mesh_gltf mesh_glb object hand_json urdf
-             scene quality)
+             scene manifest quality)
 if [ "$list_only" = 1 ]; then printf '%s\n' "${all_targets[@]}"; exit 0; fi
 targets=("$@")
 [ "${#targets[@]}" -gt 0 ] || targets=("${all_targets[@]}")
@@ -62,8 +62,15 @@ cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DGRASPX_BUILD_TESTS=OFF -DGRASPX_BUILD_BENCH=OFF -DGRASPX_WITH_MPI=OFF \
   -DGRASPX_BUILD_FUZZERS=ON "${launcher[@]}" >/dev/null
-cmake --build "$build_dir" -j "${GRASPX_JOBS:-$(nproc)}" \
-  --target $(printf 'fuzz_%s ' "${targets[@]}")
+# Every target at once ("fuzzers") when all are asked for: make builds the
+# goals of one invocation one after the other, so a list of targets would
+# leave a core idle at every link.
+if [ "${targets[*]}" = "${all_targets[*]}" ]; then
+  build_targets=(fuzzers)
+else
+  build_targets=($(printf 'fuzz_%s ' "${targets[@]}"))
+fi
+cmake --build "$build_dir" -j "${GRASPX_JOBS:-$(nproc)}" --target "${build_targets[@]}"
 echo "fuzz: built in $((SECONDS - start)) s"
 
 failed=()

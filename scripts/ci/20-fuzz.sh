@@ -7,8 +7,6 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${GRASPX_FUZZ_SECONDS:-20}"
-# The in-process command targets (scene, quality) build the whole CLI with
-# clang and are not in CI yet (docs/reliability.md).
-targets=(mesh_obj mesh_stl mesh_ply mesh_off mesh_dae mesh_gltf mesh_glb object hand_json urdf)
+targets=($(bash "$here/scripts/fuzz.sh" -l))
 bash "$here/scripts/fuzz.sh" -r "${targets[@]}"
 bash "$here/scripts/fuzz.sh" -t "$seconds" "${targets[@]}"

@@ -289,6 +289,16 @@ def seeds():
          "target": "orange", "hand": "barrett", "grasp": "wrap",
          "obstacles": [{"box": [0.05, 0.6, 0.4], "position": [0.8, 0, 0.2], "yaw": 0.1}],
          "robot": {"base": [0, 0, 0], "reach": 0.9}}))
+    write(os.path.join(fuzz, "manifest", "seed_builds.manifest.csv"),
+          "# object x hand x grasp sweeps\nobject,model,units,hand,grasp,grid\n"
+          "orange,full,m,barrett,wrap,9x17x9\nmug,primitive,mm,robonaut,all,\n"
+          "box.obj,full,m,barrett,two_finger_thumb,9x17x9x6\n")
+    write(os.path.join(fuzz, "manifest", "seed_builds.manifest.json"), json.dumps(
+        {"builds": [{"object": "orange", "hand": "barrett", "grasp": "wrap", "grid": "5x5x5"},
+                    {"object": "box.obj", "model": "full", "units": "mm", "hand": "robonaut",
+                     "grasp": "all", "grid": "3x3x3x3"}]}))
+    write(os.path.join(fuzz, "manifest", "seed_list.manifest.json"), json.dumps(
+        [{"object": "rice_box", "hand": "barrett"}]))
     c = [{"position": [0.03, 0, 0], "normal": [-1, 0, 0], "mu": 0.5, "link": "f1"},
          {"position": [-0.03, 0, 0], "normal": [1, 0, 0]},
          {"position": [0, 0.03, 0], "normal": [0, -1, 0]},
