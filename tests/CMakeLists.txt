@@ -13,6 +13,9 @@ foreach(src ${test_sources})
     # The CLI tests read the databases they build with sqlite3.
     target_link_libraries(${target} PRIVATE graspx_cli SQLite::SQLite3)
     add_dependencies(${target} graspx)
+    if(MPI_C_FOUND)  # graspx build shares its work among MPI ranks
+      target_compile_definitions(${target} PRIVATE GRASPX_TEST_MPI=1)
+    endif()
   elseif(folder STREQUAL "hostile")  # runs the executable on tests/hostile/
     target_link_libraries(${target} PRIVATE SQLite::SQLite3)
     add_dependencies(${target} graspx)

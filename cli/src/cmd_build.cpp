@@ -41,8 +41,8 @@ std::vector<experience::BuildJob> Jobs(const BuildArgs& a) {
   return {{a.object.object, a.object.model, a.object.units, a.hand, a.grasp, a.grid}};
 }
 
-/// SIGINT/SIGTERM stop a build between work chunks (the chunks in flight are
-/// finished and committed; a rerun resumes). SA_RESETHAND: a second signal
+/// SIGINT/SIGTERM stop a build between grid points (the finished chunks are
+/// committed in whole batches; a rerun resumes). SA_RESETHAND: a second signal
 /// ends the process at once (the database stays consistent either way).
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_stop_signal{0};

@@ -93,9 +93,12 @@ BuildSummary WriteBuild(const BuildRequest& request, const Reporter& reporter,
   mpi.Agree(failure);
   long long points = 0;
   for (const auto& t : todo) points += static_cast<long long>(t.size());
-  const int chunk =
-      request.chunk > 0 ? request.chunk : internal::ChooseChunkSize(points, total_threads);
-  std::vector<internal::Chunk> chunks = internal::MakeChunks(todo, chunk);
+  // --chunk N: chunks of N points; automatic: guided chunks (smaller at the end).
+  std::vector<internal::Chunk> chunks =
+      request.chunk > 0
+          ? internal::MakeChunks(todo, request.chunk)
+          : internal::MakeChunks(todo, internal::ChooseChunkSize(points, total_threads),
+                                 total_threads);
   internal::OrderedWriter writer(*db, plan, chunks, todo, request.batch, reporter);
   internal::WorkQueue queue(std::move(chunks));
   if (const std::exception_ptr f =
@@ -149,8 +152,8 @@ BuildSummary RunBuild(const BuildRequest& request, const Reporter& reporter) {
   const int total_threads = CheckRanksAgree(mpi, plan, threads);
   if (mpi.rank() != 0) {
     mpi.Agree(nullptr);  // rank 0 opened the database
-    internal::Work(mpi, plan, threads);
     BuildSummary summary;
+    summary.stopped = internal::Work(mpi, plan, threads, request.stop);
     summary.writer = false;
     summary.ranks = mpi.size();
     return summary;

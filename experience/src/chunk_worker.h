@@ -1,7 +1,8 @@
 #pragma once
-// Evaluating chunks: one chunk with a pool of threads (a worker rank), and
-// the worker threads of rank 0 that each take chunk after chunk from the
-// queue.
+// Evaluating chunks: the worker threads of a rank, each taking chunk after
+// chunk from the rank's queue.
+#include <atomic>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -10,29 +11,29 @@
 
 namespace graspx::experience::internal {
 
-/// Simulates every grid point of `chunk` with `threads` threads; records in
-/// the chunk's order. An exception of any grid point is rethrown.
-ChunkResult EvaluateChunk(const BuildPlan& plan, const Chunk& chunk, int threads);
+/// Simulates every grid point of `chunk`; records in the chunk's order.
+/// Nothing when `queue` is stopped before the last point (the chunk is
+/// abandoned: a stopping build drops it, and a rerun redoes it).
+/// @throws whatever simulating a grid point throws.
+std::optional<ChunkResult> EvaluateChunk(const BuildPlan& plan, const Chunk& chunk,
+                                         const WorkQueue& queue);
 
-/// `threads` threads that take chunks from `queue` until it is empty or
-/// stopped, evaluate each and push the result to `inbox`. A failure is
-/// pushed to `inbox` and stops the queue. Joined by the destructor.
+/// `threads` threads that take chunks from `queue` (WorkQueue::Next) until it
+/// is closed and empty, or stopped, evaluate each and push the result to
+/// `inbox`. A failure is pushed to `inbox` and stops the queue. The
+/// destructor stops the queue and joins the threads.
 class LocalWorkers {
  public:
   LocalWorkers(const BuildPlan& plan, WorkQueue& queue, Inbox& inbox, int threads);
   ~LocalWorkers();
   LocalWorkers(const LocalWorkers&) = delete;
   LocalWorkers& operator=(const LocalWorkers&) = delete;
-  /// Chunks being evaluated or delivered (handed out to these threads but
-  /// not yet in the inbox).
-  int busy() const;
 
  private:
   void Run();
   const BuildPlan& plan_;
   WorkQueue& queue_;
   Inbox& inbox_;
-  std::atomic<int> busy_{0};
   std::vector<std::thread> threads_;
 };
 

@@ -1,5 +1,7 @@
 #include "graspx/experience/inputs.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <thread>
 
@@ -30,6 +32,10 @@ dynamics::ControlLaw CheckController(const std::string& controller, bool dynamic
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;
+  // The CPUs this process may run on: under mpirun or srun a rank is often
+  // bound to some cores of the node (docs/cluster.md).
+  cpu_set_t cpus;
+  if (sched_getaffinity(0, sizeof(cpus), &cpus) == 0) return std::max(1, CPU_COUNT(&cpus));
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 

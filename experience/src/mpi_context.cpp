@@ -1,9 +1,7 @@
 #include "mpi_context.h"
 
-#include <chrono>
 #include <cstdlib>
 #include <stdexcept>
-#include <thread>
 
 #ifdef GRASPX_HAVE_MPI
 #define OMPI_SKIP_MPICXX 1  // the C API only
@@ -42,8 +40,6 @@ bool UnderMpiLauncher() {
   return false;
 }
 
-void SleepBriefly() { std::this_thread::sleep_for(std::chrono::microseconds(200)); }
-
 }  // namespace
 
 MpiContext::MpiContext() {
@@ -58,16 +54,20 @@ MpiContext::MpiContext() {
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   }
   active_ = true;
+  // A dead peer is an error to handle (rank 0 then ends the build and
+  // reports it), not an abort of this process.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
 
 MpiContext::~MpiContext() {
-  if (active_) MPI_Finalize();
+  if (active_ && !abandoned_) MPI_Finalize();
 }
 
-void MpiContext::Send(int to, int tag, const std::string& bytes) const {
-  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+bool MpiContext::Send(int to, int tag, const std::string& bytes) const {
+  return MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag,
+                  MPI_COMM_WORLD) == MPI_SUCCESS;
 }
 
 namespace {
@@ -92,16 +92,6 @@ std::optional<Message> MpiContext::Poll(int from) const {
   MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
   if (!flag) return std::nullopt;
   return Receive(status);
-}
-
-Message MpiContext::Wait(int from) const {
-  for (;;) {
-    int flag = 0;
-    MPI_Status status;
-    MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-    if (flag) return Receive(status);
-    SleepBriefly();
-  }
 }
 
 std::vector<std::string> MpiContext::GatherToRoot(const std::string& value) const {
@@ -168,14 +158,25 @@ void MpiContext::Agree(std::exception_ptr failure) const {
 
 #else  // one rank
 
-MpiContext::MpiContext() = default;
+MpiContext::MpiContext() {
+  // Started by an MPI launcher as one of several ranks, this build would run
+  // alone in every one of them: several writers of one file, or one
+  // database per working directory.
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    const char* n = std::getenv(v);
+    if (n && std::atoi(n) > 1) {
+      throw core::InputError(std::string("started as one of ") + n + " MPI ranks (" + v +
+                             "), but this graspx was built without MPI: start one process, or "
+                             "rebuild graspx with MPI (docs/cluster.md)");
+    }
+  }
+}
 MpiContext::~MpiContext() = default;
-void MpiContext::Send(int, int, const std::string&) const {
+bool MpiContext::Send(int, int, const std::string&) const {
   throw std::logic_error("MpiContext::Send without MPI");
 }
 std::optional<Message> MpiContext::Poll() const { return std::nullopt; }
 std::optional<Message> MpiContext::Poll(int) const { return std::nullopt; }
-Message MpiContext::Wait(int) const { throw std::logic_error("MpiContext::Wait without MPI"); }
 std::vector<std::string> MpiContext::GatherToRoot(const std::string& value) const {
   return {value};
 }

@@ -2,7 +2,7 @@
 // The MPI ranks of a build, and the few messages the build needs, behind an
 // interface that is one rank when graspx is built without MPI or not started
 // by mpirun/srun. Only the calling (main) thread uses MPI
-// (MPI_THREAD_FUNNELED); waiting polls with short sleeps so that an idle rank
+// (MPI_THREAD_FUNNELED); callers poll with short sleeps so that an idle rank
 // does not spin a core that a worker thread needs.
 #include <exception>
 #include <optional>
@@ -13,10 +13,12 @@ namespace graspx::experience::internal {
 
 /// Message tags of a build.
 enum Tag : int {
-  kTagReport = 1,   ///< worker -> 0: thread count, finished chunks; asks for work
-  kTagWork = 2,     ///< 0 -> worker: chunks to do (none: done)
+  kTagReport = 1,   ///< worker -> 0: chunks wanted, finished chunks
+  kTagWork = 2,     ///< 0 -> worker: the reply to a report: no more?, chunks
   kTagFailure = 3,  ///< worker -> 0: the worker failed (kind, message)
   kTagAgree = 4,    ///< worker -> 0: a failure before the build started
+  kTagStop = 5,     ///< 0 -> worker: leave now (a stop or a failure)
+  kTagBye = 6,      ///< worker -> 0: the answer to kTagStop; the worker sends nothing more
 };
 
 struct Message {
@@ -29,7 +31,9 @@ class MpiContext {
  public:
   /// Initialises MPI when the process was started by an MPI launcher (and
   /// graspx was built with MPI); otherwise one rank.
-  /// @throws std::logic_error when MPI was already finalised in this process.
+  /// @throws std::logic_error when MPI was already finalised in this process;
+  ///   core::InputError when graspx was built without MPI and a launcher
+  ///   started it as one of several ranks.
   MpiContext();
   ~MpiContext();
   MpiContext(const MpiContext&) = delete;
@@ -50,18 +54,23 @@ class MpiContext {
   /// Collective: rank 0's `value` on every rank.
   std::string BroadcastFromRoot(const std::string& value) const;
 
-  void Send(int to, int tag, const std::string& bytes) const;
+  /// False when MPI reports an error (e.g. `to` has died; errors are
+  /// returned, not fatal).
+  bool Send(int to, int tag, const std::string& bytes) const;
+  /// This process leaves without MPI_Finalize (which waits for every rank):
+  /// for a rank that gave up on ranks that may be dead. The launcher ends the
+  /// job.
+  void Abandon() const { abandoned_ = true; }
   /// A message that has arrived (from anyone, or from `from`), if any; does
   /// not wait.
   std::optional<Message> Poll() const;
   std::optional<Message> Poll(int from) const;
-  /// Waits for the next message from `from`.
-  Message Wait(int from) const;
 
  private:
   int rank_ = 0;
   int size_ = 1;
   bool active_ = false;
+  mutable bool abandoned_ = false;
 };
 
 /// (InputError?, message) of a failure, for sending it to rank 0.

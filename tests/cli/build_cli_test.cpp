@@ -12,54 +12,17 @@
 #include <thread>
 
 #include "../test_util.h"
+#include "sql_reader.h"
 
 namespace {
 
 using graspx::test::ReadFile;
 using graspx::test::RunGraspx;
 using graspx::test::ScratchDir;
+using graspx::test::SqlInt;
+using graspx::test::SqlText;
 using graspx::test::WriteFile;
 using nlohmann::json;
-
-// Runs one SQL statement returning one integer.
-long long SqlInt(const std::string& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  // Read-write (it writes nothing): after a SIGKILL the database may carry a
-  // hot rollback journal, which only a connection that may write can roll
-  // back; a read-only one gets SQLITE_READONLY (graspx's own read-only open
-  // rolls it back first, database/).
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
-  long long v = -1;
-  if (sqlite3_step(st) == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
-  sqlite3_finalize(st);
-  sqlite3_close(h);
-  return v;
-}
-
-std::string SqlText(const std::string& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  // Read-write (it writes nothing): after a SIGKILL the database may carry a
-  // hot rollback journal, which only a connection that may write can roll
-  // back; a read-only one gets SQLITE_READONLY (graspx's own read-only open
-  // rolls it back first, database/).
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
-  std::string out;
-  while (sqlite3_step(st) == SQLITE_ROW) {
-    for (int c = 0; c < sqlite3_column_count(st); ++c) {
-      const unsigned char* t = sqlite3_column_text(st, c);
-      out += t ? reinterpret_cast<const char*>(t) : "NULL";
-      out += '|';
-    }
-    out += '\n';
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(h);
-  return out;
-}
 
 // The outcome columns of every grasp, in key order (no timings, no ids).
 const char* kOutcomes =
@@ -141,6 +104,9 @@ TEST(BuildCli, ResultsDoNotDependOnTheThreadCount) {
 }
 
 TEST(BuildCli, MpiRanksProduceTheSameRowsAsOneProcess) {
+#ifndef GRASPX_TEST_MPI
+  GTEST_SKIP() << "graspx built without MPI";
+#endif
   if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
   ScratchDir dir;
   const std::string ranks = (dir / "ranks.db").string(), single = (dir / "single.db").string();

@@ -40,12 +40,13 @@ struct BuildRequest {
   /// Grid points per work chunk; 0 chooses from the sweep size and the
   /// number of workers.
   int chunk = 0;
-  /// A stop request: checked between chunks; once set, no new chunk is
-  /// handed out, the chunks in flight are finished, the transactions they
-  /// complete are written (whole batches only: the rows of an unfinished one
-  /// are dropped), and the build returns with BuildSummary::stopped (the
-  /// database stays consistent and the next run resumes). May be set from a
-  /// signal handler.
+  /// A stop request: checked between grid points; once set, no new chunk is
+  /// handed out, the chunks being evaluated are abandoned, the finished
+  /// chunks complete the transactions they can (whole batches only: the rows
+  /// of an unfinished one are dropped), and the build returns with
+  /// BuildSummary::stopped (the database stays consistent and the next run
+  /// resumes). On an MPI rank other than 0 it makes that rank leave at once
+  /// (the launcher then ends the job). May be set from a signal handler.
   const std::atomic<bool>* stop = nullptr;
 };
 

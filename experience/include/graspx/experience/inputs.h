@@ -32,7 +32,8 @@ objects::Object LoadObject(const ObjectArg& arg, const Reporter& reporter);
 dynamics::ControlLaw CheckController(const std::string& controller, bool dynamic);
 
 /// Worker threads for a requested count: `threads` itself when > 0, else the
-/// number of cores (at least 1).
+/// number of cores this process may run on (its CPU affinity, which mpirun
+/// and srun may narrow to some cores of the node; at least 1).
 int ResolveThreads(int threads);
 
 /// Checks a requested thread count (0 = all cores).

@@ -22,7 +22,8 @@ struct Progress {
 struct Reporter {
   /// A non-fatal diagnostic (one line, no prefix).
   std::function<void(const std::string& message)> warn;
-  /// Called after every batch of a build (on rank 0 only, covering all ranks).
+  /// Called after every chunk a build writes (on rank 0 only, covering all
+  /// ranks), from rank 0's writer thread: it must be thread-safe.
   std::function<void(const Progress& progress)> progress;
 
   void Warn(const std::string& message) const {
