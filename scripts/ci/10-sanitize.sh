@@ -43,6 +43,10 @@ echo "sanitize: built in $((SECONDS - start)) s"
 start=$SECONDS
 cd "$build_dir"
 # The targets not built show up as <target>_NOT_BUILT.
-if [ "$#" -eq 0 ]; then set -- -E '^Corpus/Hostile|^HostileCorpus|^MachineFailures|_NOT_BUILT'; fi
+# python_graspx imports the Python module, which this stage does not build: an
+# ASan-instrumented extension needs libasan preloaded into /usr/bin/python3
+# and CPython's own allocations suppressed; the Release suite runs it, and the
+# module is a thin layer over the same libraries the C++ tests run here.
+if [ "$#" -eq 0 ]; then set -- -E '^Corpus/Hostile|^HostileCorpus|^MachineFailures|^python_|_NOT_BUILT'; fi
 ctest --output-on-failure -j "$jobs" --timeout 900 "$@"
 echo "sanitize: tests ran in $((SECONDS - start)) s"
