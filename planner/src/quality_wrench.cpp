@@ -37,7 +37,9 @@ std::vector<Vector6d> ContactWrenches(const std::vector<Contact>& contacts,
     const Contact& c = contacts[i];
     if (!Finite3(c.p_OC)) throw std::invalid_argument(Field(i, "position") + ": not finite");
     if (!Finite3(c.n_OC)) throw std::invalid_argument(Field(i, "normal") + ": not finite");
-    const double nn = c.n_OC.norm();
+    // stableNorm: a finite normal such as (-1e308, 1e308, 0) has a finite
+    // length, which norm() overflows to inf (and then divides to zero).
+    const double nn = c.n_OC.stableNorm();
     if (!(nn > 0.0)) throw std::invalid_argument(Field(i, "normal") + ": zero vector");
     if (!std::isfinite(c.mu) || c.mu < 0.0) {
       throw std::invalid_argument(Field(i, "mu") + ": must be finite and >= 0, got " +

@@ -322,6 +322,31 @@ TEST(Quality, CoplanarBoxContactsFromAWrapAreClosed) {
   EXPECT_GT(q.volume_l1, 0.0);
 }
 
+// A normal's length is not part of the input: normals at the ends of the
+// double range (whose squared norm overflows or underflows) give the same
+// wrenches as the unit normal (found by the reliability review).
+TEST(Quality, NormalLengthDoesNotMatterAtTheEndsOfTheRange) {
+  WrenchSpaceParams params;
+  params.torque_scale = 0.1;
+  std::vector<Contact> cs;
+  for (int k = 0; k < 3; ++k) {
+    Contact c;
+    const double a = k * 2 * M_PI / 3;
+    c.p_OC = 0.05 * Eigen::Vector3d(std::cos(a), std::sin(a), 0.01 * k);
+    c.n_OC = -c.p_OC;
+    cs.push_back(c);
+  }
+  const QualityResult unit = EvaluateGrasp(cs, params, Metrics::kEpsilon);
+  ASSERT_TRUE(unit.force_closure);
+  for (double length : {1e308, 1e-300}) {
+    std::vector<Contact> scaled = cs;
+    for (Contact& c : scaled) c.n_OC = c.n_OC.normalized() * length;
+    const QualityResult r = EvaluateGrasp(scaled, params, Metrics::kEpsilon);
+    EXPECT_TRUE(r.force_closure) << length;
+    EXPECT_NEAR(r.epsilon_l1, unit.epsilon_l1, 1e-12) << length;
+  }
+}
+
 TEST(Quality, FastMatchesQhullOnRandomSets) {
   Generator gen(20261212);
   int closed = 0, open = 0, total = 0, fallbacks = 0;
