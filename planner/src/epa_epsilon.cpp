@@ -17,9 +17,12 @@
 #include <vector>
 
 #include "graspx/planner/quality.h"
+#include "sub_ridge_table.h"
 
 namespace graspx::planner {
 namespace {
+
+using internal::SubRidgeTable;
 
 constexpr double kVisibleTol = 1e-13;  // x scale
 constexpr double kStopRel = 1e-12;
@@ -390,50 +393,24 @@ class Epa {
       facets_[g].alive = false;
       free_.push_back(g);
     }
-    // Pair sub-ridges (each must appear exactly twice) through an open-addressing
-    // hash of the packed ids; table slots are invalidated by a stamp, not cleared.
-    size_t cap = 64;
-    while (cap < 2 * ridges_.size()) cap <<= 1;
-    if (table_key_.size() < cap) {
-      table_key_.assign(cap, 0);
-      table_val_.assign(cap, 0);
-      table_stamp_.assign(cap, 0);
-    }
-    const size_t mask = cap - 1;
-    const uint32_t tstamp = ++table_epoch_;
+    // Pair sub-ridges: each must appear exactly twice.
+    ridge_table_.Begin(ridges_.size());
     const double audit = kAuditTol * scale_;
-    int unpaired = 0;
     for (int r = 0; r < static_cast<int>(ridges_.size()); ++r) {
-      const uint64_t key = ridges_[r].key;
-      size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & mask;
-      while (true) {
-        if (table_stamp_[slot] != tstamp) {
-          table_stamp_[slot] = tstamp;
-          table_key_[slot] = key;
-          table_val_[slot] = r;
-          ++unpaired;
-          break;
-        }
-        if (table_key_[slot] == key) {
-          const int o = table_val_[slot];
-          if (o < 0) return false;  // third occurrence
-          table_val_[slot] = -1;
-          --unpaired;
-          const SubRidge& ra = ridges_[o];
-          const SubRidge& rb = ridges_[r];
-          Facet& A = facets_[ra.facet];
-          Facet& B = facets_[rb.facet];
-          A.nb[ra.j] = rb.facet;
-          B.nb[rb.j] = ra.facet;
-          // Convexity of the new ridge.
-          if (Dot6(A.u, &W_[B.v[rb.j] * 6]) - A.d > audit) return false;
-          if (Dot6(B.u, &W_[A.v[ra.j] * 6]) - B.d > audit) return false;
-          break;
-        }
-        slot = (slot + 1) & mask;
-      }
+      const int o = ridge_table_.Add(ridges_[r].key, r);
+      if (o == SubRidgeTable::kThird) return false;
+      if (o == SubRidgeTable::kFirst) continue;
+      const SubRidge& ra = ridges_[o];
+      const SubRidge& rb = ridges_[r];
+      Facet& A = facets_[ra.facet];
+      Facet& B = facets_[rb.facet];
+      A.nb[ra.j] = rb.facet;
+      B.nb[rb.j] = ra.facet;
+      // Convexity of the new ridge.
+      if (Dot6(A.u, &W_[B.v[rb.j] * 6]) - A.d > audit) return false;
+      if (Dot6(B.u, &W_[A.v[ra.j] * 6]) - B.d > audit) return false;
     }
-    if (unpaired != 0) return false;
+    if (ridge_table_.unpaired() != 0) return false;
     for (size_t k = 0; k < horizon_.size(); ++k) {
       const Facet& F = facets_[new_[k]];
       const Facet& H = facets_[horizon_[k].h];
@@ -464,10 +441,7 @@ class Epa {
   std::vector<int> visible_, new_;
   std::vector<Horizon> horizon_;
   std::vector<SubRidge> ridges_;
-  std::vector<uint64_t> table_key_;
-  std::vector<int> table_val_;
-  std::vector<uint32_t> table_stamp_;
-  uint32_t table_epoch_ = 0;
+  SubRidgeTable ridge_table_;
   double L_ = 0.0;
   double U_ = std::numeric_limits<double>::infinity();
   int iterations_ = 0;

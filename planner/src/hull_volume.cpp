@@ -25,9 +25,12 @@
 #include <vector>
 
 #include "graspx/planner/quality.h"
+#include "sub_ridge_table.h"
 
 namespace graspx::planner {
 namespace {
+
+using internal::SubRidgeTable;
 
 // Perturbation sizes tried in turn (x scale): none first (fewest facets),
 // then, after an audit failure, growing ones, each at most kThinFactor x the
@@ -331,10 +334,7 @@ class HullBuilder {
   std::vector<int> visible_, new_;
   std::vector<Horizon> horizon_;
   std::vector<SubRidge> ridges_;
-  std::vector<uint64_t> table_key_;
-  std::vector<int> table_val_;
-  std::vector<uint32_t> table_stamp_;
-  uint32_t table_epoch_ = 0;
+  SubRidgeTable ridge_table_;
   int insertions_ = 0;
   int created_ = 0;
 };
@@ -519,44 +519,19 @@ bool HullBuilder::BuildCone(int p) {
 // exactly twice) with an open-addressing hash whose slots are invalidated by
 // an epoch stamp, not cleared.
 bool HullBuilder::PairSubRidges() {
-  size_t cap = 64;
-  while (cap < 2 * ridges_.size()) cap <<= 1;
-  if (table_key_.size() < cap) {
-    table_key_.assign(cap, 0);
-    table_val_.assign(cap, 0);
-    table_stamp_.assign(cap, 0);
-  }
-  const size_t mask = cap - 1;
-  const uint32_t epoch = ++table_epoch_;
-  int unpaired = 0;
+  ridge_table_.Begin(ridges_.size());
   for (int r = 0; r < static_cast<int>(ridges_.size()); ++r) {
-    const uint64_t key = ridges_[r].key;
-    size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & mask;
-    while (true) {
-      if (table_stamp_[slot] != epoch) {
-        table_stamp_[slot] = epoch;
-        table_key_[slot] = key;
-        table_val_[slot] = r;
-        ++unpaired;
-        break;
-      }
-      if (table_key_[slot] == key) {
-        const int o = table_val_[slot];
-        if (o < 0) return false;  // a third occurrence: the region is not a ball
-        table_val_[slot] = -1;
-        --unpaired;
-        const SubRidge& a = ridges_[o];
-        const SubRidge& b = ridges_[r];
-        topo_[a.facet].nb[a.slot] = b.facet;
-        topo_[a.facet].ms[a.slot] = static_cast<int8_t>(b.slot);
-        topo_[b.facet].nb[b.slot] = a.facet;
-        topo_[b.facet].ms[b.slot] = static_cast<int8_t>(a.slot);
-        break;
-      }
-      slot = (slot + 1) & mask;
-    }
+    const int o = ridge_table_.Add(ridges_[r].key, r);
+    if (o == SubRidgeTable::kThird) return false;  // the region is not a ball
+    if (o == SubRidgeTable::kFirst) continue;
+    const SubRidge& a = ridges_[o];
+    const SubRidge& b = ridges_[r];
+    topo_[a.facet].nb[a.slot] = b.facet;
+    topo_[a.facet].ms[a.slot] = static_cast<int8_t>(b.slot);
+    topo_[b.facet].nb[b.slot] = a.facet;
+    topo_[b.facet].ms[b.slot] = static_cast<int8_t>(a.slot);
   }
-  return unpaired == 0;
+  return ridge_table_.unpaired() == 0;
 }
 
 // Deletes the visible facets and hands their outside points to the first new
