@@ -17,6 +17,7 @@ struct SimulateArgs {
   experience::SimulateRequest request;
   std::string approach;
   std::string pose = "0,0,0";
+  std::string pose_error = "0,0,0";
   bool json = false;
 };
 
@@ -54,6 +55,9 @@ Runner SetupSimulate(CLI::App& app) {
                  "THETA,PHI,PSI[,D]: approach direction angles and roll (rad), retract (m)")
       ->required();
   app.add_option("--pose", opt->pose, "planar object pose X,Y,YAW on the table (m, m, rad)");
+  app.add_option("--pose-error", opt->pose_error,
+                 "DX,DY,YAW: the object lies displaced by this planar error (m, m, rad) from "
+                 "where the grasp was planned (one robustness trial)");
   AddContactFlags(app, &q.tolerance, &q.cone_edges);
   app.add_option("--export", q.export_path,
                  "write hand, object and table at the final grasp as a mesh (.obj .ply .stl .glb)");
@@ -71,6 +75,8 @@ Runner SetupSimulate(CLI::App& app) {
     request.approach = ParseNumbers("--approach", opt->approach, 3, true);
     const std::vector<double> pose = ParseNumbers("--pose", opt->pose, 3);
     request.pose = {pose[0], pose[1], pose[2]};
+    const std::vector<double> error = ParseNumbers("--pose-error", opt->pose_error, 3);
+    request.pose_error = {error[0], error[1], error[2]};
     const experience::SimulateResult r = experience::Simulate(request, CliReporter());
     const nlohmann::json doc = experience::ToJson(r);
     if (opt->json) {

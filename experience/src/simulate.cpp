@@ -7,6 +7,7 @@
 #include "graspx/experience/record.h"
 #include "graspx/experience/scene_mesh.h"
 #include "graspx/hands/library.h"
+#include "graspx/planner/robustness.h"
 #include "graspx/planner/scene.h"
 
 namespace graspx::experience {
@@ -28,6 +29,12 @@ void CheckRequest(const SimulateRequest& r) {
   for (double v : r.pose) {
     if (!std::isfinite(v)) throw InputError("--pose: values must be finite");
   }
+  for (double v : r.pose_error) {
+    if (!std::isfinite(v)) throw InputError("--pose-error: values must be finite");
+  }
+  if (std::hypot(r.pose_error[0], r.pose_error[1]) > 10.0) {
+    throw InputError("--pose-error: translation above 10 m");
+  }
 }
 
 planner::Approach ToApproach(const std::vector<double>& a) {
@@ -47,7 +54,18 @@ void CheckSimulationOptions(double tolerance, int cone_edges) {
   if (cone_edges < 3 || cone_edges > 64) throw InputError("--cone-edges must be in 3..64");
 }
 
-/// Runs the dynamic execution from the approach's pre-grasp pose.
+/// The hand's start pose in the true object frame: the approach's pre-grasp
+/// pose, displaced by the request's pose error (E^-1 * X_BH_pregrasp).
+Eigen::Isometry3d StartPose(const SimulateRequest& request, const planner::GraspSimulator& sim,
+                            const SimulateResult& r) {
+  planner::PlanarPoseError e;
+  e.dx = request.pose_error[0];
+  e.dy = request.pose_error[1];
+  e.yaw = request.pose_error[2];
+  return planner::TrueStartPose(sim.PregraspPose(r.grasp, r.approach), e);
+}
+
+/// Runs the dynamic execution from the start pose.
 void SimulateDynamic(const SimulateRequest& request, const planner::GraspSimulator& sim,
                      SimulateResult* r) {
   dynamics::DynamicOptions dopt;
@@ -55,7 +73,7 @@ void SimulateDynamic(const SimulateRequest& request, const planner::GraspSimulat
   dopt.lift_test = request.lift;
   dopt.desired_force = request.force;
   dopt.controller = dynamics::ParseControlLaw(request.controller);
-  const Eigen::Isometry3d X_OH_start = sim.PregraspPose(r->grasp, r->approach);
+  const Eigen::Isometry3d X_OH_start = StartPose(request, sim, *r);
   dynamics::GraspLog log;
   r->dynamic = dynamics::ExecuteGrasp(r->object, r->hand, r->grasp, X_OH_start, r->approach.retract,
                                       dopt, request.log_path.empty() ? nullptr : &log);
@@ -83,8 +101,9 @@ SimulateResult Simulate(const SimulateRequest& request, const Reporter& reporter
   if (request.dynamic) {
     SimulateDynamic(request, sim, &r);
   } else {
-    r.outcome = sim.Simulate(r.grasp, r.approach);
+    r.outcome = sim.SimulateFrom(r.grasp, StartPose(request, sim, r), r.approach.retract);
   }
+  r.pose_error = request.pose_error;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.lift = request.lift;
   r.log_path = request.log_path;
@@ -110,6 +129,7 @@ nlohmann::json ToJson(const SimulateResult& r) {
                      {"phi", r.approach.phi},
                      {"psi", r.approach.psi},
                      {"retract", r.approach.retract}};
+  doc["pose_error"] = {{"dx", r.pose_error[0]}, {"dy", r.pose_error[1]}, {"yaw", r.pose_error[2]}};
   doc["mode"] = r.dynamic ? "dynamic" : "kinematic";
   doc["wall_time"] = r.wall_time;
   if (r.dynamic) {

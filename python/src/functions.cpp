@@ -65,6 +65,10 @@ py::object Simulate(const SimulateArgs& a) {
     const std::vector<double> p = Numbers(*a.pose, "pose", 3);
     q.pose = {p[0], p[1], p[2]};
   }
+  if (a.pose_error) {
+    const std::vector<double> e = Numbers(*a.pose_error, "pose_error", 3);
+    q.pose_error = {e[0], e[1], e[2]};
+  }
   q.tolerance = a.tolerance;
   q.cone_edges = a.cone_edges;
   q.dynamic = a.dynamic;

@@ -31,6 +31,8 @@ struct SimulateArgs {
   std::vector<double> approach;  ///< theta, phi, psi (rad)[, retract (m)]
   std::string model, units;
   std::optional<std::vector<double>> pose;  ///< x, y (m), yaw (rad) on the table
+  /// dx, dy (m), yaw (rad): the object's error from where the grasp was planned
+  std::optional<std::vector<double>> pose_error;
   bool dynamic = false, lift = false;
   std::string controller = "graspx";
   double tolerance = 1e-4, force = 5.0;

@@ -40,16 +40,19 @@ void DefineSimulate(py::module_& m) {
          const std::vector<double>& approach, const std::string& model,
          const std::optional<std::vector<double>>& pose, bool dynamic, const std::string& units,
          double tolerance, int cone_edges, bool lift, double force, const OptionalPath& log,
-         const OptionalPath& export_path, const std::string& controller) {
-        return Simulate({object, hand, grasp, approach, model, units, pose, dynamic, lift,
-                         controller, tolerance, force, cone_edges, log, export_path});
+         const OptionalPath& export_path, const std::string& controller,
+         const std::optional<std::vector<double>>& pose_error) {
+        return Simulate({object, hand, grasp, approach, model, units, pose, pose_error, dynamic,
+                         lift, controller, tolerance, force, cone_edges, log, export_path});
       },
       "object"_a, "hand"_a, "grasp"_a, "approach"_a, "model"_a = "full", "pose"_a = py::none(),
       "dynamic"_a = false, "units"_a = "m", "tolerance"_a = 1e-4, "cone_edges"_a = 8,
       "lift"_a = false, "force"_a = 5.0, "log"_a = py::none(), "export"_a = py::none(),
-      "controller"_a = "graspx",
+      "controller"_a = "graspx", "pose_error"_a = py::none(),
       "One grasp, as `graspx simulate --json`. approach = (theta, phi, psi[, retract]) in rad "
-      "(and m); pose = (x, y, yaw) of the object on the table (m, rad). Contacts are in the "
+      "(and m); pose = (x, y, yaw) of the object on the table (m, rad); pose_error = (dx, dy, "
+      "yaw): the object lies displaced by this error from where the grasp was planned (one "
+      "robustness trial). Contacts are in the "
       "object frame (normals into the object), hand_pose is the palm frame in the world. "
       "dynamic=True runs the Bullet dynamics with the tactile controller (force in N, log: a "
       "CSV file of the controller, lift: the lift test).");

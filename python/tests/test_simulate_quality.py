@@ -38,6 +38,17 @@ def test_simulate_accepts_numpy_and_primitive_model(cli):
     assert without(doc, "wall_time") == without(ref, "wall_time")
 
 
+def test_simulate_with_a_pose_error_is_the_cli_document(cli):
+    doc = graspx.simulate("rice_box", "barrett", "wrap", (1.2, 0.6, 0.3), pose_error=(0.01, 0, 0.2))
+    ref = cli.json("simulate", "--object", "rice_box", "--hand", "barrett", "--grasp", "wrap",
+                   "--approach", "1.2,0.6,0.3", "--pose-error", "0.01,0,0.2")
+    assert without(doc, "wall_time") == without(ref, "wall_time")
+    assert doc["pose_error"] == {"dx": 0.01, "dy": 0.0, "yaw": 0.2}
+    planned = graspx.simulate("rice_box", "barrett", "wrap", (1.2, 0.6, 0.3))
+    assert planned["pose_error"] == {"dx": 0.0, "dy": 0.0, "yaw": 0.0}
+    assert planned["hand_pose"] != doc["hand_pose"]
+
+
 def contact_grasp():
     """A force-closure grasp of the bottle."""
     doc = graspx.simulate("bottle", "barrett", "wrap", (1.2, 0.0, 0.0))

@@ -7,6 +7,7 @@
 #include "../test_util.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
+#include "graspx/planner/robustness.h"
 #include "graspx/planner/scene.h"
 
 namespace graspx::experience {
@@ -43,6 +44,45 @@ TEST(Simulate, IsThePlannersSimulationPlacedOnTheTable) {
     EXPECT_NEAR(doc["hand_pose"]["position"][i].get<double>(), X_WP.translation()[i], 1e-12);
   }
   EXPECT_FALSE(doc.contains("sim_time"));
+}
+
+// A pose error is one trial of the robustness sweep: at the rotation
+// tolerance that the planner's search finds (an independent path: its own
+// executor and start poses) the grasp still holds, one step beyond it fails,
+// and the translation part moves the start pose as E^-1 * X_BH.
+TEST(Simulate, APoseErrorIsOneRobustnessTrial) {
+  SimulateRequest q = Side();
+  q.pose = {0.0, 0.0, 0.0};
+  q.approach = {1.5707963267948966, 1.5707963267948966, 0.0};  // a force-closure side wrap
+  const objects::Object object = objects::LoadObject("rice_box", "primitive");
+  const hands::HandModel& hand = hands::BuiltinHand("barrett");
+  const hands::GraspType& wrap = hand.FindGraspType("wrap");
+  const planner::GraspSimulator sim(object, hand);
+  planner::Approach a;
+  a.theta = q.approach[0];
+  a.phi = q.approach[1];
+  planner::RobustGrasp tested;
+  tested.X_BH_pregrasp = sim.PregraspPose(wrap, a);
+  const std::vector<planner::RobustGrasp> grasps = {tested};
+  const planner::GraspExecutor execute = planner::KinematicExecutor(sim, wrap, grasps);
+  const double step = 0.02;
+  const planner::RotationTolerance tol =
+      planner::RotationErrorTolerance(0, tested, execute, step, 3.141592653589793);
+  ASSERT_TRUE(tol.success_at_zero);
+  ASSERT_LT(tol.positive, 3.0) << "the side wrap of the box must have a finite tolerance";
+  q.pose_error = {0.0, 0.0, tol.positive};
+  EXPECT_EQ(Simulate(q).outcome.status, planner::GraspStatus::kForceClosure);
+  q.pose_error = {0.0, 0.0, tol.positive + step};
+  const SimulateResult beyond = Simulate(q);
+  EXPECT_NE(beyond.outcome.status, planner::GraspStatus::kForceClosure);
+  EXPECT_EQ(ToJson(beyond)["pose_error"]["yaw"].get<double>(), tol.positive + step);
+  // Zero error is the planned grasp; a translation shifts the start pose.
+  q.pose_error = {0.0, 0.0, 0.0};
+  EXPECT_EQ(Simulate(q).outcome.quality.epsilon_l1, sim.Simulate(wrap, a).quality.epsilon_l1);
+  q.pose_error = {0.01, -0.02, 0.0};
+  const planner::GraspOutcome shifted =
+      sim.SimulateFrom(wrap, Eigen::Translation3d(-0.01, 0.02, 0.0) * tested.X_BH_pregrasp, 0.0);
+  EXPECT_EQ(Simulate(q).outcome.quality.epsilon_l1, shifted.quality.epsilon_l1);
 }
 
 TEST(Simulate, PowerGraspsIgnoreTheRetractWithAWarning) {
@@ -98,6 +138,8 @@ TEST(Simulate, BadRequestsNameTheFlag) {
       {[](SimulateRequest* r) { r->tolerance = 1; }, "--tolerance"},
       {[](SimulateRequest* r) { r->cone_edges = 100; }, "--cone-edges"},
       {[](SimulateRequest* r) { r->pose[1] = INFINITY; }, "--pose"},
+      {[](SimulateRequest* r) { r->pose_error[2] = NAN; }, "--pose-error"},
+      {[](SimulateRequest* r) { r->pose_error[0] = 11.0; }, "--pose-error"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.message);

@@ -30,6 +30,11 @@ struct SimulateRequest {
   std::vector<double> approach;
   /// Planar object pose on the table: x, y (m), yaw (rad).
   std::array<double, 3> pose = {0.0, 0.0, 0.0};
+  /// Planar pose error E = X_BO of the object (planner/robustness.h): dx, dy
+  /// (m), yaw (rad). The grasp is planned on the believed object frame B and
+  /// executed on the true frame O: the hand starts at E^-1 * X_BH_pregrasp
+  /// (one trial of `graspx robustness`). Zero: the planned grasp itself.
+  std::array<double, 3> pose_error = {0.0, 0.0, 0.0};
   double tolerance = 1e-4;  ///< contact tolerance (m), in (0, 0.01]
   int cone_edges = 8;       ///< friction pyramid edges, 3..64
   bool dynamic = false;
@@ -52,7 +57,8 @@ struct SimulateResult {
   std::optional<dynamics::DynamicOutcome> dynamic;  ///< set with request.dynamic
   bool lift = false;
   std::string log_path;
-  double wall_time = 0.0;  ///< seconds the simulation took
+  std::array<double, 3> pose_error = {0.0, 0.0, 0.0};  ///< dx, dy (m), yaw (rad): as requested
+  double wall_time = 0.0;                              ///< seconds the simulation took
 };
 
 /// Simulates the grasp; writes the log and the export when asked.
@@ -61,8 +67,8 @@ struct SimulateResult {
 SimulateResult Simulate(const SimulateRequest& request, const Reporter& reporter = {});
 
 /// The --json document: OutcomeJson + object, model, hand, grasp, kind,
-/// approach, mode, wall_time, and with dynamic sim_time, final_grasp_force,
-/// object_displacement, max_penetration, lifted (lift test), log.
+/// approach, pose_error {dx, dy, yaw}, mode, wall_time, and with dynamic sim_time,
+/// final_grasp_force, object_displacement, max_penetration, lifted (lift test), log.
 nlohmann::json ToJson(const SimulateResult& result);
 
 }  // namespace graspx::experience
