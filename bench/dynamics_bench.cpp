@@ -47,6 +47,15 @@ void RunGrasp(benchmark::State& state, const objects::Object& object, double the
     status = static_cast<int>(out.status);
     g_sink = out.final_grasp_force;
   }
+  // A grasp that stops early (table collision, no contact) would time
+  // nothing: refuse it instead of reporting a meaningless factor.
+  if (sim_total < 4.9 * static_cast<double>(state.iterations())) {
+    state.SkipWithError(("the benchmark grasp simulates only " +
+                         std::to_string(sim_total / state.iterations()) + " s of 5 s (status " +
+                         std::to_string(status) + "): choose another")
+                            .c_str());
+    return;
+  }
   state.counters["sim_time"] = sim_total / state.iterations();
   state.counters["realtime_factor"] = sim_total / wall_total;
   state.counters["force_closure"] = status == static_cast<int>(planner::GraspStatus::kForceClosure);
@@ -68,7 +77,11 @@ BENCHMARK(BM_BarrettWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 void BM_RobonautThumbWrapYcbMug5s(benchmark::State& state) {
   static const objects::Object mug =
       objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
-  RunGrasp(state, mug, M_PI / 2, 0.0, 0.0, "robonaut", "thumb_wrap");
+  // The best kinematic force-closure thumb wrap of the YCB mug (default
+  // grid, epsilon 0.055; the side approach used before now ends as a
+  // table collision at t = 0).
+  RunGrasp(state, mug, 0.392699081698724, 4.43518962859735, 5.58505360638185, "robonaut",
+           "thumb_wrap");
 }
 BENCHMARK(BM_RobonautThumbWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
