@@ -101,6 +101,67 @@ def rates(doc):
     return [lvl["success_rate"] for lvl in doc["levels"]]
 
 
+# The full mug's tube (objects/models/mug.json): contacts farther from its
+# axis than this are on the handle.
+MUG_TUBE_OUTER_RADIUS = 0.040
+
+
+def contact_links(obj, doc):
+    """The links in contact, in order, marked "(handle)" where a mug contact lies on the handle."""
+    links = []
+    for c in doc["contacts"]:
+        name = c["link"]
+        if obj == "mug" and math.hypot(c["position"][0], c["position"][1]) > MUG_TUBE_OUTER_RADIUS + 1e-3:
+            name += " (handle)"
+        if name not in links:
+            links.append(name)
+    return links
+
+
+def first_rotation_failure(g, obj, hand, grasp, doc, step):
+    """Replays the best-ranked grasp at zero error and one step beyond its
+    tolerance on the limiting side (`simulate --pose-error`): the signed
+    angle (deg), the status there, and the links in contact at 0 and there."""
+    best = doc["grasps"][0]
+    pos, neg = best["rotation_tolerance_positive"], best["rotation_tolerance_negative"]
+    if min(pos, neg) >= math.pi - 1e-9:
+        return None
+    yaw = pos + step if pos <= neg else -(neg + step)
+    approach = ",".join(repr(best[k]) for k in ("theta", "phi", "psi", "retract"))
+    at = {}
+    for y in (0.0, yaw):
+        at[y] = g.run("simulate", "--object", obj, "--hand", hand, "--grasp", grasp, "--approach",
+                      approach, "--pose-error", "0,0,%r" % y)
+    # The yaw error turns the hand by -yaw about the object's axis; on the
+    # mug, whose tube is symmetric about that axis, a grasp unaffected by the
+    # handle ends at the zero-error palm position turned by -yaw.
+    p0 = at[0.0]["hand_pose"]["position"]
+    c, s = math.cos(-yaw), math.sin(-yaw)
+    turned = (c * p0[0] - s * p0[1], s * p0[0] + c * p0[1], p0[2])
+    offset = math.dist(turned, at[yaw]["hand_pose"]["position"])
+    return {"angle": math.degrees(yaw), "status": at[yaw]["status"],
+            "at_zero": contact_links(obj, at[0.0]), "at_failure": contact_links(obj, at[yaw]),
+            "palm_offset": offset if obj == "mug" else None}
+
+
+def fmt_failure(w):
+    if w is None:
+        return "none up to 180"
+    lost = [l for l in w["at_zero"] if l not in w["at_failure"]]
+    gained = [l for l in w["at_failure"] if l not in w["at_zero"]]
+    parts = ["%+.0f: %s" % (w["angle"], w["status"])]
+    if lost:
+        parts.append("lost " + ", ".join(lost))
+    if gained:
+        parts.append("gained " + ", ".join(gained))
+    handle = [l for l in w["at_zero"] if l.endswith("(handle)")]
+    if handle and not lost and not gained:
+        parts.append("same links, handle contact moved")
+    if w["palm_offset"] is not None:
+        parts.append("palm %.1f mm off the turned grasp" % (1e3 * w["palm_offset"]))
+    return "; ".join(parts) + " (at 0: " + ", ".join(w["at_zero"]) + ")"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
@@ -162,6 +223,14 @@ def main():
         svg_chart(os.path.join(fig_dir, name), "Grasping the %s (kinematic)" % obj.replace("_", " "),
                   errors_cm, curves)
 
+    # Table II: replay the best-ranked grasp at the first angle its rotation
+    # search failed (one step beyond its tolerance, on the limiting side).
+    why = {}
+    for obj, hand, grasp, _ in TABLE2:
+        d = robust.get((obj, hand, grasp))
+        if d is not None:
+            why[(obj, hand, grasp)] = first_rotation_failure(g, obj, hand, grasp, d, rot_step)
+
     # 3. Fig. 17: kinematic vs dynamic, rice box, Barrett wrap.
     dyn_trials = 6 if a.quick else 50
     kin17 = g.run("robustness", "--db", db, "--object", "rice_box", "--hand", "barrett", "--grasp",
@@ -190,7 +259,7 @@ def main():
                       "--errors", err_arg, "--trials", trials, "--no-store")
             prim[(obj, hand, grasp)] = (rates(robust[(obj, hand, grasp)]), rates(p))
 
-    write_report(os.path.join(out_dir, "reproduction.md"), a, builds, robust, kin17, dyn17,
+    write_report(os.path.join(out_dir, "reproduction.md"), a, builds, robust, why, kin17, dyn17,
                  dyn_build, prim, errors_cm, power_grid, precision_grid, trials, top,
                  time.time() - t0)
     print("reproduce: wrote %s (%.0f s)" % (os.path.join(out_dir, "reproduction.md"),
@@ -205,7 +274,7 @@ def fmt_rates(r):
     return " / ".join("%.2f" % v for v in r)
 
 
-def write_report(path, a, builds, robust, kin17, dyn17, dyn_build, prim, errors_cm, power_grid,
+def write_report(path, a, builds, robust, why, kin17, dyn17, dyn_build, prim, errors_cm, power_grid,
                  precision_grid, trials, top, seconds):
     L = []
     L.append("# Reproducing the seed's evaluation\n")
@@ -252,17 +321,21 @@ def write_report(path, a, builds, robust, kin17, dyn17, dyn_build, prim, errors_
     L.append("![fig17](reproduction/fig17_rice_box_barrett_wrap.svg)\n")
     L.append("## Table II: rotation error tolerance (degrees)\n")
     L.append("Tolerance of the best-ranked grasp (the one the robot would execute) and the largest"
-             " among the tested grasps.\n")
-    L.append("| object, grasp | seed | graspx (best-ranked) | graspx (most tolerant) |")
-    L.append("|---|---|---|---|")
+             " among the tested grasps. The last column replays the best-ranked grasp one step"
+             " beyond its tolerance on its limiting side (`graspx simulate --pose-error"
+             " 0,0,YAW`): the status there and the hand links whose contact the rotation took"
+             " away or added; \"(handle)\" marks a contact on the mug's handle.\n")
+    L.append("| object, grasp | seed | graspx (best-ranked) | graspx (most tolerant) |"
+             " first failure of the best-ranked grasp (deg) |")
+    L.append("|---|---|---|---|---|")
     for obj, hand, grasp, seed in TABLE2:
         d = robust[(obj, hand, grasp)]
         if d is None:
-            L.append("| %s, %s %s | %d | no force closure | |" % (obj, hand, grasp, seed))
+            L.append("| %s, %s %s | %d | no force closure | | |" % (obj, hand, grasp, seed))
             continue
-        L.append("| %s, %s %s | %d | %.0f | %.0f |" % (
+        L.append("| %s, %s %s | %d | %.0f | %.0f | %s |" % (
             obj, hand, grasp, seed, math.degrees(d["rotation_tolerance"]),
-            math.degrees(d["rotation_tolerance_max"])))
+            math.degrees(d["rotation_tolerance_max"]), fmt_failure(why[(obj, hand, grasp)])))
     L.append("")
     s = dyn_build["status"]
     evaluated = s["force_closure"] + s["no_force_closure"]

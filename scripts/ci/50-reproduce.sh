@@ -20,4 +20,6 @@ for f in reproduction.md reproduction/fig13_bottle.svg reproduction/fig14_mug.sv
 done
 grep -q "| seed | 1377 | 1035 | 342 | 171 |" "$out/reproduction.md" ||
   { echo "50-reproduce: FAIL: the 342 / 171 table is missing" >&2; exit 1; }
+grep -q "first failure of the best-ranked grasp" "$out/reproduction.md" ||
+  { echo "50-reproduce: FAIL: Table II has no replay of the first rotation failure" >&2; exit 1; }
 echo "50-reproduce: OK"
