@@ -19,7 +19,8 @@ echo "== 1. offline: building the grasp-experience database $db"
 # The seed's power-grasp grid (9 x 17 x 9 = 1377 approaches) for the rice box
 # and the bottle; Robonaut's grasp types of the mug on a coarser grid. (The
 # open Barrett hand spans 31 cm: on the short mug, orange and zip disc box
-# its fingers meet the table, so those sweeps end as table collisions.)
+# its fingers mostly meet the table, so most of those approaches end as table
+# collisions: docs/reproduction.md.)
 "$graspx" build --db "$db" --object rice_box --hand barrett --grasp wrap
 "$graspx" build --db "$db" --object bottle --hand barrett --grasp wrap
 "$graspx" build --db "$db" --object rice_box --hand robonaut --grasp thumb_wrap

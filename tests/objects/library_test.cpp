@@ -52,7 +52,7 @@ TEST(LibraryTest, BuiltinObjectsAreRealisticAndRestOnTheTable) {
   };
   for (const Expect& e :
        {Expect{"bottle", 0.6, 0.22}, Expect{"mug", 0.35, 0.081}, Expect{"rice_box", 1.0, 0.2},
-        Expect{"zip_disc_box", 0.15, 0.03}, Expect{"orange", 0.2, 0.074}}) {
+        Expect{"zip_disc_box", 0.15, 0.04}, Expect{"orange", 0.2, 0.074}}) {
     for (const char* model : {"full", "primitive"}) {
       SCOPED_TRACE(std::string(e.name) + "/" + model);
       const Object o = LoadObject(e.name, model);
