@@ -8,35 +8,33 @@
 #include <stdexcept>
 #include <string>
 
+#include "gjk.h"
+
 namespace graspx::geometry {
 namespace {
 
-using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Vector3d WorldSupport(const PlacedConvex& p, const Vector3d& d) {
-  return p.X * p.shape->CoreSupport(p.X.linear().transpose() * d);
+  return internal::PlacedSupport(p, d);
 }
 
-struct Vertex {
-  Vector3d w, a, b;  // w = a - b
-};
+}  // namespace
 
-/// Closest point to the origin on the simplex; reduces it to the supporting
-/// sub-simplex and returns the barycentric weights of the kept vertices.
-/// Returns false when the origin lies inside a (non-degenerate) tetrahedron.
-bool ClosestOnSimplex(std::array<Vertex, 4>& s, int& n, std::array<double, 4>& lambda) {
+namespace internal {
+
+bool ClosestOnSimplex(std::array<GjkVertex, 4>& s, int& n, std::array<double, 4>& lambda) {
   auto keep = [&](std::initializer_list<std::pair<int, double>> kept) {
-    std::array<Vertex, 4> t = s;
+    std::array<GjkVertex, 3> t;  // at most three are kept
     int m = 0;
     for (const auto& [i, l] : kept) {
       t[m] = s[i];
       lambda[m] = l;
       ++m;
     }
-    s = t;
+    for (int i = 0; i < m; ++i) s[i] = t[i];
     n = m;
   };
   // Ericson, Real-Time Collision Detection, 5.1.5, with p = origin.
@@ -168,8 +166,7 @@ bool ClosestOnSimplex(std::array<Vertex, 4>& s, int& n, std::array<double, 4>& l
   return true;
 }
 
-
-}  // namespace
+}  // namespace internal
 
 Convex Convex::Sphere(double r) {
   Convex c;
@@ -287,74 +284,10 @@ void Bounds(const PlacedConvex& a, Vector3d* lo, Vector3d* hi) {
 }
 
 Distance ConvexDistance(const PlacedConvex& a, const PlacedConvex& b, double tolerance) {
-  std::array<Vertex, 4> s;
-  std::array<double, 4> lambda{1, 0, 0, 0};
-  int n = 0;
-  auto support = [&](const Vector3d& dir) {
-    Vertex v;
-    v.a = WorldSupport(a, dir);
-    v.b = WorldSupport(b, -dir);
-    v.w = v.a - v.b;
-    return v;
-  };
-  Vector3d dir = a.X.translation() - b.X.translation();
-  if (dir.squaredNorm() == 0) dir = Vector3d::UnitX();
-  s[0] = support(-dir);
-  n = 1;
-  Vector3d v = s[0].w;
-  double lower = -kInf;
-  bool intersecting = false;
-  const double margin = a.shape->margin + b.shape->margin;
-  for (int iter = 0; iter < 128; ++iter) {
-    const double vn = v.norm();
-    if (vn <= 1e-14) {
-      intersecting = true;
-      break;
-    }
-    const Vertex w = support(-v);
-    lower = std::max(lower, v.dot(w.w) / vn);
-    // Converged to tolerance, or past the margins (no need to refine a
-    // distance that is certainly positive? No: refine, callers need it).
-    if (vn - lower <= tolerance) break;
-    bool duplicate = false;
-    for (int i = 0; i < n; ++i) duplicate = duplicate || (s[i].w - w.w).squaredNorm() < 1e-28;
-    if (duplicate) break;
-    s[n++] = w;
-    if (!ClosestOnSimplex(s, n, lambda)) {
-      intersecting = true;
-      break;
-    }
-    Vector3d v_new = Vector3d::Zero();
-    for (int i = 0; i < n; ++i) v_new += lambda[i] * s[i].w;
-    if (v_new.squaredNorm() >= v.squaredNorm() * (1 - 1e-15)) {
-      v = v_new;
-      break;  // no progress: v is (numerically) the closest point
-    }
-    v = v_new;
-  }
-  Distance r;
-  Vector3d pa = Vector3d::Zero(), pb = Vector3d::Zero();
-  for (int i = 0; i < n; ++i) {
-    pa += lambda[i] * s[i].a;
-    pb += lambda[i] * s[i].b;
-  }
-  if (intersecting) {
-    r.intersecting = true;
-    r.distance = 0.0;
-    r.lower_bound = -margin;  // nothing certified beyond "not separated"
-    r.p_a = pa;
-    r.p_b = pb;
-    return r;
-  }
-  const double vn = v.norm();
-  const Vector3d u = v / vn;  // from B towards A
-  r.distance = vn - margin;
-  r.lower_bound = std::min(lower, vn) - margin;
-  r.p_a = pa - a.shape->margin * u;
-  r.p_b = pb + b.shape->margin * u;
-  r.intersecting = r.distance <= 0;
-  if (r.intersecting) r.distance = 0.0;
-  return r;
+  return internal::GjkDistance(
+      a.X.translation(), a.shape->margin, [&](const Vector3d& d) { return WorldSupport(a, d); },
+      b.X.translation(), b.shape->margin, [&](const Vector3d& d) { return WorldSupport(b, d); },
+      tolerance);
 }
 
 Convex ConvexOf(const Shape& s) {
@@ -372,8 +305,7 @@ Convex ConvexOf(const Shape& s) {
     case ShapeKind::kTube:
       break;
   }
-  throw std::invalid_argument("ConvexOf: a " + std::string(ToString(s.kind)) +
-                              " is not convex");
+  throw std::invalid_argument("ConvexOf: a " + std::string(ToString(s.kind)) + " is not convex");
 }
 
 }  // namespace graspx::geometry

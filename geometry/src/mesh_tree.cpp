@@ -5,10 +5,11 @@
 #include <limits>
 #include <numeric>
 
+#include "gjk.h"
+
 namespace graspx::geometry {
 namespace {
 
-using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -22,13 +23,77 @@ double AabbDistance(const Vector3d& lo1, const Vector3d& hi1, const Vector3d& lo
   }
   return std::sqrt(d2);
 }
+
+/// Distance from the point p to the box [lo, hi].
+double PointBoxDistance(const Vector3d& p, const Vector3d& lo, const Vector3d& hi) {
+  return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
+}
+
+/// True when a point of the shape `a` is certainly closer than `threshold`
+/// to the box [lo, hi], so that the box's certified lower bound (at most the
+/// true distance) is below the threshold too and would not prune the node:
+/// the best witness found so far (a point of a's surface), or a's support
+/// point towards the box's centre. 1e-12 m covers the rounding of both the
+/// bound and the lower bound it stands for.
+bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& lo,
+                  const Vector3d& hi, double threshold) {
+  constexpr double kRounding = 1e-12;
+  if (threshold >= 1e299) return true;  // nothing found yet (cutoff 1e300): nothing prunes
+  if (std::isfinite(best.distance) && PointBoxDistance(best.p_a, lo, hi) < threshold - kRounding)
+    return true;
+  const Vector3d d = 0.5 * (lo + hi) - a.X.translation();
+  const double dn = d.norm();
+  if (!(dn > 0)) return false;
+  const Vector3d p =
+      a.X * a.shape->CoreSupport(a.X.linear().transpose() * d) + (a.shape->margin / dn) * d;
+  return PointBoxDistance(p, lo, hi) < threshold - kRounding;
+}
+/// The exact distance between the placed shape `a` and a triangle of the
+/// mesh (ConvexDistance with the triangle placed at the identity).
+Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri) {
+  const Vector3d zero = Vector3d::Zero();
+  return internal::GjkDistance(
+      a.X.translation(), a.shape->margin,
+      [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, zero, 0.0,
+      [&](const Vector3d& d) {
+        // Convex::CoreSupport of a triangle, then the identity placement.
+        int best = 0;
+        double best_dot = -kInf;
+        for (int i = 0; i < 3; ++i) {
+          const double v = d.dot(tri[i]);
+          if (v > best_dot) {
+            best_dot = v;
+            best = i;
+          }
+        }
+        return Vector3d(tri[best] + zero);
+      },
+      1e-9);
+}
+
+/// The certified lower bound of ConvexDistance(a, box, 1e-6) for the
+/// axis-aligned box of half extents `half` centred at `centre`.
+Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d& centre) {
+  return internal::GjkDistance(
+      a.X.translation(), a.shape->margin,
+      [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, centre, 0.0,
+      [&](const Vector3d& d) {
+        // Convex::CoreSupport of a box, then the translation.
+        return Vector3d(Vector3d(d.x() >= 0 ? half.x() : -half.x(),
+                                 d.y() >= 0 ? half.y() : -half.y(),
+                                 d.z() >= 0 ? half.z() : -half.z()) +
+                        centre);
+      },
+      1e-6);
+}
+
 }  // namespace
 
 MeshTree::MeshTree(const std::vector<Vector3d>& vertices,
                    const std::vector<Eigen::Vector3i>& triangles) {
   tris_.reserve(triangles.size());
   for (const auto& t : triangles) {
-    tris_.push_back(Convex::Triangle(vertices[t(0)], vertices[t(1)], vertices[t(2)]));
+    tris_.push_back({vertices[t(0)], vertices[t(1)], vertices[t(2)]});
     tri_lo_.push_back(vertices[t(0)].cwiseMin(vertices[t(1)]).cwiseMin(vertices[t(2)]));
     tri_hi_.push_back(vertices[t(0)].cwiseMax(vertices[t(1)]).cwiseMax(vertices[t(2)]));
   }
@@ -77,21 +142,23 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
   double best_upper = cutoff;
   double best_lower = cutoff;
   const double keep = 1.0 - slack;
-  int stack[128];
+  // Nodes to visit with their box distance from the shape's bounds.
+  struct Pending {
+    int node;
+    double dn;
+  };
+  Pending stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, AabbDistance(lo, hi, nodes_[0].lo, nodes_[0].hi)};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    double dn = AabbDistance(lo, hi, node.lo, node.hi);
-    if (dn < keep * best_upper && node.left >= 0 && std::isfinite(best_upper)) {
+    const Pending next = stack[--top];
+    const Node& node = nodes_[next.node];
+    double dn = next.dn;
+    if (dn < keep * best_upper && node.left >= 0 && std::isfinite(best_upper) &&
+        !SurelyCloser(a, best, node.lo, node.hi, keep * best_upper)) {
       // The shape's axis-aligned box is loose for rotated shapes: bound the
       // node by the exact distance between the shape and the node's box.
-      Convex box;
-      box.kind = Convex::kBox;
-      box.half = 0.5 * (node.hi - node.lo);
-      Isometry3d X = Isometry3d::Identity();
-      X.translation() = 0.5 * (node.hi + node.lo);
-      const Distance db = ConvexDistance(a, PlacedConvex{&box, X}, 1e-6);
+      const Distance db = BoxDistance(a, 0.5 * (node.hi - node.lo), 0.5 * (node.hi + node.lo));
       if (!db.intersecting) dn = std::max(dn, db.lower_bound);
     }
     if (dn >= keep * best_upper) {
@@ -106,7 +173,7 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
           best_lower = std::min(best_lower, dt);
           continue;
         }
-        const Distance d = ConvexDistance(a, PlacedConvex{&tris_[t], Isometry3d::Identity()});
+        const Distance d = TriangleDistance(a, tris_[t]);
         best_lower = std::min(best_lower, d.lower_bound);
         if (d.distance < best_upper || (d.intersecting && !best.intersecting)) {
           best_upper = d.distance;
@@ -123,11 +190,11 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
     const double dr = AabbDistance(lo, hi, r.lo, r.hi);
     if (top + 2 > 128) continue;  // cannot happen for a balanced tree of < 2^60 leaves
     if (dl <= dr) {
-      stack[top++] = node.right;
-      stack[top++] = node.left;
+      stack[top++] = {node.right, dr};
+      stack[top++] = {node.left, dl};
     } else {
-      stack[top++] = node.left;
-      stack[top++] = node.right;
+      stack[top++] = {node.left, dl};
+      stack[top++] = {node.right, dr};
     }
   }
   best.lower_bound = std::min(best_lower, best.distance);
@@ -152,7 +219,7 @@ std::vector<int> MeshTree::TrianglesWithin(const PlacedConvex& a, double distanc
     for (int i = node.begin; i < node.end; ++i) {
       const int t = order_[i];
       if (AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]) > distance) continue;
-      const Distance d = ConvexDistance(a, PlacedConvex{&tris_[t], Isometry3d::Identity()});
+      const Distance d = TriangleDistance(a, tris_[t]);
       if (d.intersecting || d.lower_bound <= distance) out.push_back(t);
     }
   }

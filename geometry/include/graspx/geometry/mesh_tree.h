@@ -2,6 +2,7 @@
 /// @file
 /// Distances between a convex shape and a static triangle mesh: an AABB tree
 /// over the triangles, pruned by exact box distances, with GJK per triangle.
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,7 +40,7 @@ class MeshTree {
     int begin = 0, end = 0;     // leaf: range in order_
   };
   int Build(int begin, int end);
-  std::vector<Convex> tris_;
+  std::vector<std::array<Eigen::Vector3d, 3>> tris_;  // vertices, in M
   std::vector<Eigen::Vector3d> tri_lo_, tri_hi_;
   std::vector<int> order_;
   std::vector<Node> nodes_;
