@@ -14,6 +14,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void SimState::Update(const SimModel& model) {
   q = hands::JointPositionsWithBreakaway(model.hand, dofs, broke);
   X_OL = model.LinkPoses(X_OH, q);
+  last_queries.resize(X_OL.size());
 }
 
 ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel, SimState* s,
@@ -24,7 +25,8 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
   std::vector<LazyGap> gap(n_links, LazyGap{kInf, 0.0, false});
   for (int l = 0; l < n_links; ++l) {
     if (m.links[l].convex.empty()) continue;
-    gap[l] = {m.ObjectDistance(l, s->X_OL[l], &s->queries).distance, 0.0, true};
+    gap[l] = {m.ObjectDistance(l, s->X_OL[l], &s->queries, &s->last_queries[l]).distance, 0.0,
+              true};
     if (gap[l].dist <= 0) return ApproachEnd::kInside;
   }
   const double table_rate = m.options.table ? std::max(0.0, -dir_O.z()) : 0.0;
@@ -46,7 +48,11 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
         d_min = lb_min;
         break;
       }
-      gap[arg] = {m.ObjectDistance(arg, s->X_OL[arg], &s->queries).distance, 0.0, true};
+      // Every point of the hand moved by exactly gap[arg].moved since.
+      gap[arg] = {
+          m.ObjectDistance(arg, s->X_OL[arg], &s->queries, &s->last_queries[arg], gap[arg].moved)
+              .distance,
+          0.0, true};
     }
     if (d_min < tol) return ApproachEnd::kTouched;
     double step = d_min - 0.5 * tol;

@@ -26,11 +26,16 @@ class Closing {
     link_rate_.assign(hand_.num_links(), 0.0);
     object_gap_.assign(hand_.num_links(), LazyGap{});
     pair_gap_.assign(m.self_pairs.size(), LazyGap{});
+    lowest_z_.assign(hand_.num_links(), 0.0);
+    lowest_z_pose_.assign(hand_.num_links(), -1);
+    link_time_.assign(hand_.num_links(), 0.0);
+    pair_time_.assign(m.self_pairs.size(), 0.0);
   }
 
   void Run() {
     for (int iter = 0; iter < 20000; ++iter) {
       s_.Update(m_);
+      pose_ = iter;
       StopAtJointLimits();
       UpdateRates();
       if (!AnyActive()) break;
@@ -94,6 +99,15 @@ class Closing {
     }
   }
 
+  /// LowestZ of link l at the current poses, computed once per pose.
+  double LowestZ(int l) {
+    if (lowest_z_pose_[l] != pose_) {
+      lowest_z_[l] = m_.LowestZ(l, s_.X_OL[l]);
+      lowest_z_pose_[l] = pose_;
+    }
+    return lowest_z_[l];
+  }
+
   bool Moving(int l) const {
     return link_rate_[l] > 0 && !blocked_[l] && !m_.links[l].convex.empty();
   }
@@ -123,7 +137,12 @@ class Closing {
   }
 
   void RefreshObject(int l) {
-    object_gap_[l] = {m_.ObjectDistance(l, s_.X_OL[l], &s_.queries).distance, 0.0, true};
+    // object_gap_[l].moved bounds the motion of the link's points since its
+    // last refresh (infinite before the first one of the closing).
+    object_gap_[l] = {
+        m_.ObjectDistance(l, s_.X_OL[l], &s_.queries, &s_.last_queries[l], object_gap_[l].moved)
+            .distance,
+        0.0, true};
   }
   void RefreshPair(std::size_t p) {
     pair_gap_[p] = {m_.PairDistance(m_.self_pairs[p], s_.X_OL, &s_.queries), 0.0, true};
@@ -140,8 +159,7 @@ class Closing {
       if (!Moving(l)) continue;
       LazyGap& g = object_gap_[l];
       if (!g.fresh && g.bound() < tol_) RefreshObject(l);
-      if ((g.fresh && g.dist < tol_) ||
-          (m_.options.table && m_.LowestZ(l, s_.X_OL[l]) < tol_)) {
+      if ((g.fresh && g.dist < tol_) || (m_.options.table && LowestZ(l) < tol_)) {
         Block(l);
       }
     }
@@ -157,9 +175,22 @@ class Closing {
     }
   }
 
+  /// The time after which moving link l could have come within half the
+  /// tolerance of the object or the table.
+  double LinkTime(int l) {
+    double gap = object_gap_[l].bound();
+    if (m_.options.table) gap = std::min(gap, LowestZ(l));
+    return std::max(0.0, gap - 0.5 * tol_) / link_rate_[l];
+  }
+  /// The same for the links of self-collision pair p.
+  double PairTime(std::size_t p) const {
+    return std::max(0.0, pair_gap_[p].bound() - 0.5 * tol_) / PairRate(p);
+  }
+
   /// The largest common time step after which no moving link can have come
   /// closer than half the tolerance to anything, refreshing the most
-  /// constraining gap until it is certified fresh.
+  /// constraining gap until it is certified fresh. The constraints' times
+  /// are computed once; a refresh changes only its own.
   double TimeStep() {
     double dt = kInf;
     for (int k = 0; k < hand_.num_dofs(); ++k) {
@@ -173,35 +204,43 @@ class Closing {
         dt = std::min(dt, std::max(0.0, hand_.joint(j).upper - s_.q(j)) / joint_rate_[j] + 1e-12);
       }
     }
+    moving_links_.clear();
+    for (int l = 0; l < hand_.num_links(); ++l) {
+      if (!Moving(l)) continue;
+      moving_links_.push_back(l);
+      link_time_[l] = LinkTime(l);
+    }
+    moving_pairs_.clear();
+    for (std::size_t p = 0; p < pair_gap_.size(); ++p) {
+      const LinkPair& pair = m_.self_pairs[p];
+      if (!Moving(pair.a) && !Moving(pair.b)) continue;
+      moving_pairs_.push_back(p);
+      pair_time_[p] = PairTime(p);
+    }
     for (;;) {
       int link_arg = -1;
       int pair_arg = -1;
       double dt_min = dt;
-      for (int l = 0; l < hand_.num_links(); ++l) {
-        if (!Moving(l)) continue;
-        double gap = object_gap_[l].bound();
-        if (m_.options.table) gap = std::min(gap, m_.LowestZ(l, s_.X_OL[l]));
-        const double t = std::max(0.0, gap - 0.5 * tol_) / link_rate_[l];
-        if (t < dt_min) {
-          dt_min = t;
+      for (int l : moving_links_) {
+        if (link_time_[l] < dt_min) {
+          dt_min = link_time_[l];
           link_arg = l;
           pair_arg = -1;
         }
       }
-      for (std::size_t p = 0; p < pair_gap_.size(); ++p) {
-        const LinkPair& pair = m_.self_pairs[p];
-        if (!Moving(pair.a) && !Moving(pair.b)) continue;
-        const double t = std::max(0.0, pair_gap_[p].bound() - 0.5 * tol_) / PairRate(p);
-        if (t < dt_min) {
-          dt_min = t;
+      for (std::size_t p : moving_pairs_) {
+        if (pair_time_[p] < dt_min) {
+          dt_min = pair_time_[p];
           pair_arg = static_cast<int>(p);
           link_arg = -1;
         }
       }
       if (link_arg >= 0 && !object_gap_[link_arg].fresh) {
         RefreshObject(link_arg);
+        link_time_[link_arg] = LinkTime(link_arg);
       } else if (pair_arg >= 0 && !pair_gap_[pair_arg].fresh) {
         RefreshPair(pair_arg);
+        pair_time_[pair_arg] = PairTime(pair_arg);
       } else {
         return dt_min;
       }
@@ -238,6 +277,13 @@ class Closing {
   std::vector<double> joint_rate_, link_rate_;
   std::vector<LazyGap> object_gap_;
   std::vector<LazyGap> pair_gap_;
+  int pose_ = -1;                   // the closing iteration whose poses s_.X_OL holds
+  std::vector<double> lowest_z_;    // per link: LowestZ at lowest_z_pose_
+  std::vector<int> lowest_z_pose_;  // per link
+  std::vector<double> link_time_;   // per moving link: LinkTime
+  std::vector<double> pair_time_;   // per moving pair: PairTime
+  std::vector<int> moving_links_;   // TimeStep's constraints
+  std::vector<std::size_t> moving_pairs_;
 };
 
 }  // namespace

@@ -19,8 +19,8 @@ std::vector<Vector3d> PrimitiveRegion(const SimModel& m, int link, const LinkDis
   const geometry::Shape link_shape = geometry::Placed(m.links[link].shapes[d.shape], X_OL);
   const geometry::SurfaceFeature a =
       geometry::FeatureAt(link_shape, d.p_O_link, -n_out, kSurfaceTolerance);
-  const geometry::SurfaceFeature b = geometry::FeatureAt(m.object.primitives()[d.part],
-                                                         d.p_O_object, n_out, kSurfaceTolerance);
+  const geometry::SurfaceFeature b =
+      geometry::FeatureAt(m.object.primitives()[d.part], d.p_O_object, n_out, kSurfaceTolerance);
   return geometry::ContactRegion(a, b, d.p_O_object, n_out, m.options.contact_tolerance);
 }
 
@@ -49,8 +49,8 @@ std::vector<Vector3d> MeshRegion(const SimModel& m, int link, const LinkDistance
       if (dv.intersecting || dv.distance <= tol) points.push_back(v);
     }
   }
-  const geometry::SurfaceFeature a = geometry::FeatureAt(geometry::Placed(shape, X_OL),
-                                                         d.p_O_link, -n_out, kSurfaceTolerance);
+  const geometry::SurfaceFeature a =
+      geometry::FeatureAt(geometry::Placed(shape, X_OL), d.p_O_link, -n_out, kSurfaceTolerance);
   for (const auto& x : a.points_F) {
     Isometry3d X = Isometry3d::Identity();
     X.translation() = x;
@@ -72,7 +72,12 @@ std::vector<GraspContact> ObjectContacts(const SimModel& m, SimState* s) {
     const Isometry3d& X_OL = s->X_OL[l];
     for (int sh = 0; sh < static_cast<int>(m.links[l].shapes.size()); ++sh) {
       for (int p = 0; p < n_parts; ++p) {
-        const LinkDistance d = m.ShapePartDistance(l, sh, m.mesh ? -1 : p, X_OL, &s->queries);
+        // The closing's last query of this shape, when it was made at this pose.
+        const ShapeQuery* last = m.mesh && sh < static_cast<int>(s->last_queries[l].size())
+                                     ? &s->last_queries[l][sh]
+                                     : nullptr;
+        if (last && m.KnownApart(l, sh, X_OL, *last)) continue;
+        const LinkDistance d = m.ShapePartDistance(l, sh, m.mesh ? -1 : p, X_OL, &s->queries, last);
         if (d.distance >= tol) continue;
         const Vector3d n_out = m.OutwardNormal(d);
         const std::vector<Vector3d> region = m.mesh ? MeshRegion(m, l, d, n_out, X_OL, &s->queries)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,11 @@ namespace graspx::planner::internal {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Bitwise the same pose (so that a query at it gives bitwise the same answer).
+bool SamePose(const Isometry3d& a, const Isometry3d& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 16) == 0;
+}
 
 /// Link index of a link's parent (-1 for the root).
 int ParentLink(const hands::HandModel& hand, int l) {
@@ -126,16 +132,19 @@ std::vector<Isometry3d> SimModel::LinkPoses(const Isometry3d& X_OH, const Vector
 }
 
 LinkDistance SimModel::ShapePartDistance(int link, int s, int part, const Isometry3d& X_OL,
-                                         int* queries) const {
+                                         int* queries, const ShapeQuery* last) const {
   const auto& lg = links[link];
   const geometry::PlacedConvex shape{&lg.convex[s], X_OL * lg.shapes[s].X_FS};
   geometry::Distance d;
-  if (part < 0) {
+  if (part < 0 && last && last->valid && last->exact && SamePose(last->X_OS, shape.X)) {
+    d = last->result;  // the same exact query
+  } else if (part < 0) {
     d = mesh->Query(shape);
+    ++*queries;
   } else {
     d = parts[part].Query(shape, object.primitives()[part].X_FS);
+    ++*queries;
   }
-  ++*queries;
   LinkDistance out;
   out.distance = d.intersecting ? -1.0 : d.lower_bound;
   out.p_O_link = d.p_a;
@@ -146,7 +155,36 @@ LinkDistance SimModel::ShapePartDistance(int link, int s, int part, const Isomet
   return out;
 }
 
-LinkDistance SimModel::ObjectDistance(int link, const Isometry3d& X_OL, int* queries) const {
+geometry::Distance SimModel::MeshDistance(const geometry::PlacedConvex& shape, ShapeQuery* last,
+                                          double moved, int* queries) const {
+  if (last && last->valid && SamePose(last->X_OS, shape.X)) return last->result;
+  // Far from contact a 25 % slack lower bound is enough; near contact the
+  // exact nearest triangle is needed. 1e-12 m covers the rounding of the
+  // bounds compared.
+  const double near = 2 * options.contact_tolerance;
+  const bool surely_near = last && last->valid && last->result.distance + moved < near - 1e-12;
+  geometry::Distance d;
+  bool exact = surely_near;
+  if (!surely_near) {
+    d = mesh->Query(shape, kInf, 0.25);
+    ++*queries;
+    exact = d.lower_bound < near;
+  }
+  if (exact) {
+    d = mesh->Query(shape);
+    ++*queries;
+  }
+  if (last) *last = ShapeQuery{true, shape.X, d, exact};
+  return d;
+}
+
+bool SimModel::KnownApart(int link, int s, const Isometry3d& X_OL, const ShapeQuery& last) const {
+  return last.valid && last.result.lower_bound >= options.contact_tolerance + 1e-6 &&
+         SamePose(last.X_OS, X_OL * links[link].shapes[s].X_FS);
+}
+
+LinkDistance SimModel::ObjectDistance(int link, const Isometry3d& X_OL, int* queries,
+                                      LinkQueries* last, double moved) const {
   LinkDistance best;
   const auto& lg = links[link];
   for (std::size_t s = 0; s < lg.convex.size(); ++s) {
@@ -163,12 +201,12 @@ LinkDistance SimModel::ObjectDistance(int link, const Isometry3d& X_OL, int* que
       }
     };
     if (mesh) {
-      // Far from contact a 25 % slack lower bound is enough; near contact
-      // the exact nearest triangle is needed.
-      geometry::Distance dm = mesh->Query(shape, kInf, 0.25);
-      if (dm.lower_bound < 2 * options.contact_tolerance) dm = mesh->Query(shape);
-      consider(dm, -1);
-      ++*queries;
+      ShapeQuery* shape_last = nullptr;
+      if (last) {
+        if (last->size() != lg.convex.size()) last->assign(lg.convex.size(), ShapeQuery{});
+        shape_last = &(*last)[s];
+      }
+      consider(MeshDistance(shape, shape_last, moved, queries), -1);
     }
     for (std::size_t p = 0; p < parts.size(); ++p) {
       consider(parts[p].Query(shape, object.primitives()[p].X_FS), static_cast<int>(p));
@@ -232,7 +270,8 @@ Vector3d SimModel::OutwardNormal(const LinkDistance& d) const {
 }
 
 double SimModel::ContactFriction(int link, const Isometry3d& X_OL, const Vector3d& p_O) const {
-  return FrictionCoefficient(object.material(), hands::MaterialAt(hand.link(link), X_OL.inverse() * p_O));
+  return FrictionCoefficient(object.material(),
+                             hands::MaterialAt(hand.link(link), X_OL.inverse() * p_O));
 }
 
 double SimModel::PreshapeReach(const hands::GraspType& grasp) const {

@@ -3,6 +3,7 @@
 // and its distance queries: certified distances between hand links and the
 // object, the table and each other. Internal to planner/; see
 // grasp_simulator.h for frames and docs/planner.md for the rules.
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -32,6 +33,17 @@ struct LinkDistance {
   int part = -1;                           // object primitive (-1 for a mesh)
   int triangle = -1;                       // mesh triangle
 };
+
+/// What the last object query of one link shape found, to skip queries
+/// whose answer is already known (scratch state of one grasp: SimState).
+struct ShapeQuery {
+  bool valid = false;
+  Isometry3d X_OS = Isometry3d::Identity();  ///< the shape's pose at the query
+  geometry::Distance result;                 ///< the answer ObjectDistance used
+  bool exact = false;                        ///< result is the exact query's (no slack)
+};
+/// The last object queries of one link, one per shape.
+using LinkQueries = std::vector<ShapeQuery>;
 
 /// Collision geometry of one hand link.
 struct LinkGeometry {
@@ -71,12 +83,34 @@ struct SimModel {
            const SimulationOptions& options);
 
   std::vector<Isometry3d> LinkPoses(const Isometry3d& X_OH, const VectorXd& q) const;
-  /// Certified distance between link `link` at X_OL and the object.
-  LinkDistance ObjectDistance(int link, const Isometry3d& X_OL, int* queries) const;
+  /// Certified distance between link `link` at X_OL and the object. With
+  /// `last` (the link's last queries, updated) and `moved` (a bound on how
+  /// far any point of the link moved since them, m), a mesh query whose
+  /// answer is already known is not run again (MeshDistance); the answer is
+  /// the same.
+  LinkDistance ObjectDistance(int link, const Isometry3d& X_OL, int* queries,
+                              LinkQueries* last = nullptr,
+                              double moved = std::numeric_limits<double>::infinity()) const;
   /// As ObjectDistance for one shape of the link against one object part
-  /// (part -1: the mesh) with an exact answer.
+  /// (part -1: the mesh) with an exact answer (`last`: the shape's last
+  /// query, reused when it was exact at the same pose).
   LinkDistance ShapePartDistance(int link, int shape, int part, const Isometry3d& X_OL,
-                                 int* queries) const;
+                                 int* queries, const ShapeQuery* last = nullptr) const;
+  /// The mesh distance ObjectDistance uses for a placed link shape: a query
+  /// with 25 % slack, then the exact query when the slack bound is below
+  /// twice the contact tolerance. Skipped, with the same answer: the whole
+  /// query when `last` was made at bitwise the same pose; the slack query
+  /// when last's witness distance plus `moved` (an upper bound on the
+  /// distance now) is below twice the tolerance, so that the slack bound
+  /// (at most the distance) would be too.
+  geometry::Distance MeshDistance(const geometry::PlacedConvex& shape, ShapeQuery* last,
+                                  double moved, int* queries) const;
+  /// True when `last`, made at bitwise the pose of shape `shape` of link
+  /// `link` at X_OL, certifies that the shape is more than the contact
+  /// tolerance plus 1 um from the mesh: its exact distance (whose lower
+  /// bound is within GJK's 1e-9 m of the distance) is then at least the
+  /// tolerance too.
+  bool KnownApart(int link, int shape, const Isometry3d& X_OL, const ShapeQuery& last) const;
   /// Lowest z_O of the link (the table is z_O = 0).
   double LowestZ(int link, const Isometry3d& X_OL) const;
   /// Certified distance between the links of a self-collision pair.

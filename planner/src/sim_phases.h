@@ -20,7 +20,9 @@ struct SimState {
   VectorXd q;      ///< joint positions (rad)
   Isometry3d X_OH = Isometry3d::Identity();
   std::vector<Isometry3d> X_OL;  ///< link poses in O
-  int queries = 0;               ///< distance queries (diagnostic)
+  /// Per link: its last object queries (SimModel::ObjectDistance).
+  std::vector<LinkQueries> last_queries;
+  int queries = 0;  ///< distance queries (diagnostic)
 
   /// Recomputes q and X_OL from dofs, broke and X_OH.
   void Update(const SimModel& model);
