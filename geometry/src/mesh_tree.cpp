@@ -13,6 +13,10 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// A margin (m) far above GJK's tolerance (1e-9 m) and rounding: a shape
+/// certified this much farther than the best distance has a GJK lower bound
+/// above it too.
+constexpr double kCertain = 1e-6;
 
 double AabbDistance(const Vector3d& lo1, const Vector3d& hi1, const Vector3d& lo2,
                     const Vector3d& hi2) {
@@ -48,6 +52,67 @@ bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& l
       a.X * a.shape->CoreSupport(a.X.linear().transpose() * d) + (a.shape->margin / dn) * d;
   return PointBoxDistance(p, lo, hi) < threshold - kRounding;
 }
+/// A certified lower bound on the distance between the placed shape `a` and
+/// a triangle lying in the slab lo <= n . x <= hi (n unit, or zero): how far
+/// the shape lies beyond the slab on either side (the plane is a
+/// separating axis); at most 0 when it meets the slab.
+double SlabGap(const PlacedConvex& a, const Vector3d& n, double lo, double hi) {
+  const Vector3d n_S = a.X.linear().transpose() * n;
+  const double offset = n.dot(a.X.translation());
+  const double above = n_S.dot(a.shape->CoreSupport(-n_S)) + offset - hi;  // min of n . x - hi
+  const double below = lo - n_S.dot(a.shape->CoreSupport(n_S)) - offset;   // lo - max of n . x
+  return std::max(above, below) - a.shape->margin;
+}
+
+/// The placed shape `a` seen from its own frame S, for certified lower
+/// bounds on its distance to boxes given in S: its core is contained in the
+/// box of half extents `half` (point, segment, box) or the cylinder of
+/// radius `radius` and half height half.z() (cylinder; a frustum within its
+/// larger radius), swept by `margin`. Other cores give no bound.
+struct LocalCore {
+  explicit LocalCore(const PlacedConvex& a) : R_T(a.X.linear().transpose()), t(a.X.translation()) {
+    const Convex& c = *a.shape;
+    margin = c.margin;
+    half = c.half;
+    switch (c.kind) {
+      case Convex::kPoint:
+      case Convex::kSegment:
+      case Convex::kBox:
+        bounded = true;
+        break;
+      case Convex::kCylinder:
+      case Convex::kFrustum:
+        bounded = true;
+        radius = std::max(c.half.x(), c.half.y());
+        half.x() = half.y() = 0.0;
+        break;
+      case Convex::kTriangle:
+      case Convex::kPolytope:
+        break;
+    }
+  }
+  /// Lower bound on the distance between the shape and the triangle
+  /// (vertices in M): the distance between the core's bounding box or
+  /// cylinder and the triangle's bounds in S, minus the margin; -inf when
+  /// there is no bound.
+  double TriangleGap(const std::array<Vector3d, 3>& tri) const {
+    if (!bounded) return -kInf;
+    const Vector3d p0 = R_T * (tri[0] - t), p1 = R_T * (tri[1] - t), p2 = R_T * (tri[2] - t);
+    const Vector3d lo = p0.cwiseMin(p1).cwiseMin(p2), hi = p0.cwiseMax(p1).cwiseMax(p2);
+    Vector3d g;
+    for (int i = 0; i < 3; ++i) g(i) = std::max({0.0, lo(i) - half(i), -half(i) - hi(i)});
+    // Plain square roots: a bound needs no protection from overflow.
+    const double radial = std::max(0.0, std::sqrt(g.x() * g.x() + g.y() * g.y()) - radius);
+    return std::sqrt(radial * radial + g.z() * g.z()) - margin;
+  }
+  Eigen::Matrix3d R_T;
+  Vector3d t;
+  Vector3d half = Vector3d::Zero();
+  double radius = 0.0;
+  double margin = 0.0;
+  bool bounded = false;
+};
+
 /// The exact distance between the placed shape `a` and a triangle of the
 /// mesh (ConvexDistance with the triangle placed at the identity).
 Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri) {
@@ -96,6 +161,12 @@ MeshTree::MeshTree(const std::vector<Vector3d>& vertices,
     tris_.push_back({vertices[t(0)], vertices[t(1)], vertices[t(2)]});
     tri_lo_.push_back(vertices[t(0)].cwiseMin(vertices[t(1)]).cwiseMin(vertices[t(2)]));
     tri_hi_.push_back(vertices[t(0)].cwiseMax(vertices[t(1)]).cwiseMax(vertices[t(2)]));
+    // The slab of the triangle's plane that holds its three vertices.
+    Vector3d n = (vertices[t(1)] - vertices[t(0)]).cross(vertices[t(2)] - vertices[t(0)]);
+    const double len = n.norm();
+    n = len > 0 ? Vector3d(n / len) : Vector3d::Zero();
+    const double c0 = n.dot(vertices[t(0)]), c1 = n.dot(vertices[t(1)]), c2 = n.dot(vertices[t(2)]);
+    tri_slab_.push_back({n, std::min({c0, c1, c2}), std::max({c0, c1, c2})});
   }
   order_.resize(tris_.size());
   std::iota(order_.begin(), order_.end(), 0);
@@ -142,6 +213,7 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
   double best_upper = cutoff;
   double best_lower = cutoff;
   const double keep = 1.0 - slack;
+  const LocalCore core(a);
   // Nodes to visit with their box distance from the shape's bounds.
   struct Pending {
     int node;
@@ -171,6 +243,14 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
         const double dt = AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]);
         if (dt >= keep * best_upper) {
           best_lower = std::min(best_lower, dt);
+          continue;
+        }
+        // A triangle certainly farther than the best (by more than GJK's
+        // tolerance, so that its lower bound would not be below the best
+        // distance either) changes nothing: skip its GJK.
+        const Slab& slab = tri_slab_[t];
+        if (core.TriangleGap(tris_[t]) >= best_upper + kCertain ||
+            SlabGap(a, slab.n, slab.lo, slab.hi) >= best_upper + kCertain) {
           continue;
         }
         const Distance d = TriangleDistance(a, tris_[t]);

@@ -42,6 +42,11 @@ class MeshTree {
   int Build(int begin, int end);
   std::vector<std::array<Eigen::Vector3d, 3>> tris_;  // vertices, in M
   std::vector<Eigen::Vector3d> tri_lo_, tri_hi_;
+  struct Slab {
+    Eigen::Vector3d n;  // unit normal of the triangle's plane (zero if degenerate)
+    double lo, hi;      // the vertices' range of n . x (m)
+  };
+  std::vector<Slab> tri_slab_;
   std::vector<int> order_;
   std::vector<Node> nodes_;
 };
