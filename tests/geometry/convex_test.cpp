@@ -135,19 +135,38 @@ TEST(MeshTree, MatchesBruteForceOverTriangles) {
   std::vector<Convex> tris;
   for (const auto& f : t) tris.push_back(Convex::Triangle(v[f(0)], v[f(1)], v[f(2)]));
   std::mt19937 rng(4);
-  const Convex finger = Convex::Capsule(0.01, 0.04);
-  for (int k = 0; k < 100; ++k) {
-    Isometry3d X = RandomPose(rng, 0.08);
-    X.translation().z() = 0.03 + 0.03 * std::abs(X.translation().z());
-    double brute = 1e9;
-    for (const auto& tri : tris) {
-      brute =
-          std::min(brute, ConvexDistance({&finger, X}, {&tri, Isometry3d::Identity()}).distance);
+  // Every core the tree's certified skips bound (segment, box, cylinder,
+  // point, frustum) and one they do not (a vertex set).
+  const Convex shapes[] = {Convex::Capsule(0.01, 0.04),
+                           Convex::Box(Vector3d(0.05, 0.02, 0.01)),
+                           Convex::Cylinder(0.03, 0.02),
+                           Convex::Sphere(0.012),
+                           Convex::Frustum(0.02, 0.005, 0.03),
+                           Convex::Polytope({Vector3d(0, 0, 0), Vector3d(0.03, 0, 0),
+                                             Vector3d(0, 0.02, 0), Vector3d(0, 0, 0.04)})};
+  for (const Convex& shape : shapes) {
+    for (int k = 0; k < 40; ++k) {
+      Isometry3d X = RandomPose(rng, 0.08);
+      X.translation().z() = 0.03 + 0.03 * std::abs(X.translation().z());
+      double brute = 1e9;
+      std::vector<int> within;  // triangles within 5 mm, by brute force
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        const Distance d = ConvexDistance({&shape, X}, {&tris[i], Isometry3d::Identity()});
+        brute = std::min(brute, d.distance);
+        if (d.intersecting || d.lower_bound <= 0.005) within.push_back(static_cast<int>(i));
+      }
+      const Distance d = tree.Query({&shape, X});
+      EXPECT_NEAR(d.distance, brute, 1e-12) << shape.kind;
+      EXPECT_LE(d.lower_bound, brute + 1e-12) << shape.kind;
+      EXPECT_GE(d.triangle, 0);
+      const Distance slack = tree.Query({&shape, X}, 1e300, 0.25);
+      EXPECT_LE(slack.lower_bound, brute + 1e-12) << shape.kind;
+      // The slack bound's ratio holds apart; touching, any bound <= 0 is right.
+      if (brute > 0) {
+        EXPECT_GE(slack.lower_bound, 0.75 * brute - 1e-9) << shape.kind;
+      }
+      EXPECT_EQ(tree.TrianglesWithin({&shape, X}, 0.005), within) << shape.kind;
     }
-    const Distance d = tree.Query({&finger, X});
-    EXPECT_NEAR(d.distance, brute, 1e-12);
-    EXPECT_LE(d.lower_bound, brute + 1e-12);
-    EXPECT_GE(d.triangle, 0);
   }
 }
 
