@@ -75,9 +75,12 @@ CREATE TABLE builds (
   expected       INTEGER NOT NULL DEFAULT 0,
   UNIQUE (object, model, hand, grasp, mode)
 );
--- The storage of the grasps (schema 2): the repeated text of a row is an
--- integer key (set_id, status_id, joint_list_id); the view grasps below
--- presents the rows with the columns of schema 1.
+-- The storage of the grasps (schema 3): the repeated text of a row is an
+-- integer key (set_id, status_id, joint_list_id, link_id); what a row shares
+-- with the rows of the same grid indices (the approach angles and the
+-- pre-grasp pose: approaches; the retract distance: retracts) is stored once;
+-- the rowid is the packed grid key. The views grasps and contacts below
+-- present the rows with the columns of schema 2.
 CREATE TABLE grasp_sets (
   id     INTEGER PRIMARY KEY,
   object TEXT NOT NULL,
@@ -85,6 +88,7 @@ CREATE TABLE grasp_sets (
   hand   TEXT NOT NULL,
   grasp  TEXT NOT NULL,
   mode   TEXT NOT NULL CHECK (mode IN ('kinematic', 'dynamic')),
+  created_at INTEGER NOT NULL DEFAULT (CAST(strftime('%s', 'now') AS INTEGER)),  -- Unix time (s)
   UNIQUE (object, model, hand, grasp, mode)
 );
 CREATE TABLE statuses (
@@ -97,92 +101,161 @@ CREATE TABLE joint_lists (
   rest  BLOB NOT NULL,  -- the values of the rows whose joint_values is NULL (empty: all 0)
   UNIQUE (names, rest)
 );
+-- The approach of the grasps of a set with grid indices (i_theta, i_phi,
+-- i_psi): variant 0 holds the values of the first such grasp stored; a grasp
+-- with other values (another grid or standoff) gets the next variant.
+CREATE TABLE approaches (
+  set_id  INTEGER NOT NULL REFERENCES grasp_sets (id),
+  i_theta INTEGER NOT NULL,
+  i_phi   INTEGER NOT NULL,
+  i_psi   INTEGER NOT NULL,
+  variant INTEGER NOT NULL,
+  theta REAL NOT NULL, phi REAL NOT NULL, psi REAL NOT NULL,
+  pre_px REAL NOT NULL, pre_py REAL NOT NULL, pre_pz REAL NOT NULL, pre_qw REAL NOT NULL,
+  pre_qx REAL NOT NULL, pre_qy REAL NOT NULL, pre_qz REAL NOT NULL,
+  PRIMARY KEY (set_id, i_theta, i_phi, i_psi, variant)
+) WITHOUT ROWID;
+CREATE TABLE retracts (
+  set_id    INTEGER NOT NULL REFERENCES grasp_sets (id),
+  i_retract INTEGER NOT NULL,
+  variant   INTEGER NOT NULL,
+  retract   REAL NOT NULL,
+  PRIMARY KEY (set_id, i_retract, variant)
+) WITHOUT ROWID;
 CREATE TABLE grasp_data (
+  -- the grasp key packed: set_id << 40 | i_theta << 30 | i_phi << 20 |
+  -- i_psi << 10 | i_retract (grid indices 0 .. 1023)
   id            INTEGER PRIMARY KEY,
   set_id        INTEGER NOT NULL REFERENCES grasp_sets (id),
-  i_theta       INTEGER NOT NULL,
-  i_phi         INTEGER NOT NULL,
-  i_psi         INTEGER NOT NULL,
-  i_retract     INTEGER NOT NULL,
-  theta         REAL NOT NULL,
-  phi           REAL NOT NULL,
-  psi           REAL NOT NULL,
-  retract       REAL NOT NULL,
+  variant       INTEGER NOT NULL,  -- of approaches and retracts
   status_id     INTEGER NOT NULL REFERENCES statuses (id),
   force_closure INTEGER NOT NULL CHECK (force_closure IN (0, 1)),
   epsilon_l1    REAL,
   volume_l1     REAL,
-  pre_px REAL NOT NULL, pre_py REAL NOT NULL, pre_pz REAL NOT NULL, pre_qw REAL NOT NULL,
-  pre_qx REAL NOT NULL, pre_qy REAL NOT NULL, pre_qz REAL NOT NULL,
-  -- NULL: the hand never moved (the final pose is the pre-grasp pose)
+  -- the final pose; a number bitwise equal to the pre-grasp pose's is NULL
+  -- (all of them when the hand never moved, the quaternion of a kinematic
+  -- approach, which only translates the hand)
   px REAL, py REAL, pz REAL, qw REAL, qx REAL, qy REAL, qz REAL,
   joint_list_id INTEGER REFERENCES joint_lists (id),  -- NULL: no joints
   -- little-endian IEEE-754 doubles, one per name of joint_list_id; NULL: the
   -- list's rest values (the hand never moved, or all 0)
   joint_values  BLOB,
   n_contacts    INTEGER NOT NULL DEFAULT 0,
-  sim_seconds   REAL,
+  -- no type affinity: INTEGER = nanoseconds (when sim_time / 1e9 is the
+  -- stored seconds exactly), REAL = seconds
+  sim_time,
   robustness    REAL,
   extra         TEXT,
-  created_at    INTEGER,  -- Unix time (s)
-  UNIQUE (set_id, i_theta, i_phi, i_psi, i_retract)
+  created_after INTEGER  -- insertion time: seconds after grasp_sets.created_at
 );
-CREATE TABLE contacts (
+CREATE TABLE contact_links (
+  id   INTEGER PRIMARY KEY,
+  link TEXT NOT NULL,
+  mu   REAL NOT NULL,
+  UNIQUE (link, mu)
+);
+CREATE TABLE contact_data (
   grasp_id INTEGER NOT NULL REFERENCES grasp_data (id) ON DELETE CASCADE,
   idx      INTEGER NOT NULL,
-  link     TEXT NOT NULL,
+  link_id  INTEGER NOT NULL REFERENCES contact_links (id),
   px REAL NOT NULL, py REAL NOT NULL, pz REAL NOT NULL,
   nx REAL NOT NULL, ny REAL NOT NULL, nz REAL NOT NULL,
-  mu REAL NOT NULL,
   PRIMARY KEY (grasp_id, idx)
 ) WITHOUT ROWID;
 -- Best-first retrieval of the force-closure grasps of a set (what query and
--- robustness read), fully ordered by the index (ties broken by the key).
-CREATE INDEX grasp_data_by_epsilon ON grasp_data
-  (set_id, epsilon_l1 DESC, i_theta, i_phi, i_psi, i_retract) WHERE force_closure = 1;
-CREATE INDEX grasp_data_by_volume ON grasp_data
-  (set_id, volume_l1 DESC, i_theta, i_phi, i_psi, i_retract) WHERE force_closure = 1;
-CREATE INDEX grasp_data_by_robustness ON grasp_data
-  (set_id, robustness DESC, i_theta, i_phi, i_psi, i_retract) WHERE force_closure = 1;
--- The rows as schema 1 stored them (joints as joint_names + joint_values).
+-- robustness read), fully ordered by the index (ties broken by the rowid,
+-- the packed key).
+CREATE INDEX grasp_data_by_epsilon ON grasp_data (set_id, epsilon_l1 DESC)
+  WHERE force_closure = 1;
+CREATE INDEX grasp_data_by_volume ON grasp_data (set_id, volume_l1 DESC)
+  WHERE force_closure = 1;
+CREATE INDEX grasp_data_by_robustness ON grasp_data (set_id, robustness DESC)
+  WHERE force_closure = 1;
+-- The rows as schema 2 presented them.
 CREATE VIEW grasps AS SELECT
   g.id AS id, s.object AS object, s.model AS model, s.hand AS hand, s.grasp AS grasp,
-  s.mode AS mode, g.i_theta AS i_theta, g.i_phi AS i_phi, g.i_psi AS i_psi,
-  g.i_retract AS i_retract, g.theta AS theta, g.phi AS phi, g.psi AS psi, g.retract AS retract,
+  s.mode AS mode, a.i_theta AS i_theta, a.i_phi AS i_phi, a.i_psi AS i_psi,
+  r.i_retract AS i_retract, a.theta AS theta, a.phi AS phi, a.psi AS psi, r.retract AS retract,
   st.name AS status, g.force_closure AS force_closure, g.epsilon_l1 AS epsilon_l1,
   g.volume_l1 AS volume_l1,
-  CASE WHEN g.px IS NULL THEN g.pre_px ELSE g.px END AS px,
-  CASE WHEN g.px IS NULL THEN g.pre_py ELSE g.py END AS py,
-  CASE WHEN g.px IS NULL THEN g.pre_pz ELSE g.pz END AS pz,
-  CASE WHEN g.px IS NULL THEN g.pre_qw ELSE g.qw END AS qw,
-  CASE WHEN g.px IS NULL THEN g.pre_qx ELSE g.qx END AS qx,
-  CASE WHEN g.px IS NULL THEN g.pre_qy ELSE g.qy END AS qy,
-  CASE WHEN g.px IS NULL THEN g.pre_qz ELSE g.qz END AS qz,
-  g.pre_px AS pre_px, g.pre_py AS pre_py, g.pre_pz AS pre_pz, g.pre_qw AS pre_qw,
-  g.pre_qx AS pre_qx, g.pre_qy AS pre_qy, g.pre_qz AS pre_qz,
+  coalesce(g.px, a.pre_px) AS px, coalesce(g.py, a.pre_py) AS py,
+  coalesce(g.pz, a.pre_pz) AS pz, coalesce(g.qw, a.pre_qw) AS qw,
+  coalesce(g.qx, a.pre_qx) AS qx, coalesce(g.qy, a.pre_qy) AS qy,
+  coalesce(g.qz, a.pre_qz) AS qz,
+  a.pre_px AS pre_px, a.pre_py AS pre_py, a.pre_pz AS pre_pz, a.pre_qw AS pre_qw,
+  a.pre_qx AS pre_qx, a.pre_qy AS pre_qy, a.pre_qz AS pre_qz,
   j.names AS joint_names,
   CASE WHEN g.joint_values IS NOT NULL THEN g.joint_values WHEN length(j.rest) > 0 THEN j.rest
-    END AS joint_values, g.n_contacts AS n_contacts, g.sim_seconds AS sim_seconds,
+    END AS joint_values, g.n_contacts AS n_contacts,
+  CASE WHEN typeof(g.sim_time) = 'integer' THEN g.sim_time / 1e9 ELSE g.sim_time END
+    AS sim_seconds,
   g.robustness AS robustness, g.extra AS extra,
   (SELECT b.id FROM builds b WHERE b.object = s.object AND b.model = s.model AND
      b.hand = s.hand AND b.grasp = s.grasp AND b.mode = s.mode) AS build_id,
-  strftime('%Y-%m-%dT%H:%M:%SZ', g.created_at, 'unixepoch') AS created_at
-FROM grasp_data g JOIN grasp_sets s ON s.id = g.set_id JOIN statuses st ON st.id = g.status_id
+  strftime('%Y-%m-%dT%H:%M:%SZ', s.created_at + g.created_after, 'unixepoch') AS created_at
+FROM grasp_sets s JOIN grasp_data g ON g.set_id = s.id AND
+    g.id BETWEEN s.id << 40 AND (s.id << 40) + 1099511627775
+  JOIN statuses st ON st.id = g.status_id
+  JOIN approaches a ON a.set_id = g.set_id AND a.i_theta = (g.id >> 30) & 1023 AND
+    a.i_phi = (g.id >> 20) & 1023 AND a.i_psi = (g.id >> 10) & 1023 AND a.variant = g.variant
+  JOIN retracts r ON r.set_id = g.set_id AND r.i_retract = g.id & 1023 AND
+    r.variant = g.variant
   LEFT JOIN joint_lists j ON j.id = g.joint_list_id;
+CREATE VIEW contacts AS SELECT
+  c.grasp_id AS grasp_id, c.idx AS idx, l.link AS link, c.px AS px, c.py AS py, c.pz AS pz,
+  c.nx AS nx, c.ny AS ny, c.nz AS nz, l.mu AS mu
+FROM contact_data c JOIN contact_links l ON l.id = c.link_id;
 )sql";
 
-constexpr const char* kKeyOrder =
-    "s.object, s.model, s.hand, s.grasp, s.mode, g.i_theta, g.i_phi, g.i_psi, g.i_retract";
+// Within a set the packed key (the rowid) is the grid order.
+constexpr const char* kKeyOrder = "s.object, s.model, s.hand, s.grasp, s.mode, g.id";
 
-// The storage tables joined as the view `grasps` joins them (the columns
-// that Impl::ReadGrasp reads, in its order).
-constexpr const char* kGraspSelect =
-    "SELECT g.id, s.object, s.model, s.hand, s.grasp, s.mode, g.i_theta, g.i_phi, g.i_psi, "
-    "g.i_retract, g.theta, g.phi, g.psi, g.retract, st.name, g.force_closure, g.epsilon_l1, "
-    "g.volume_l1, g.pre_px, g.pre_py, g.pre_pz, g.pre_qw, g.pre_qx, g.pre_qy, g.pre_qz, g.px, "
-    "g.py, g.pz, g.qw, g.qx, g.qy, g.qz, g.joint_list_id, g.joint_values, g.n_contacts, "
-    "g.sim_seconds, g.robustness, g.extra FROM grasp_data g JOIN grasp_sets s ON s.id = "
-    "g.set_id JOIN statuses st ON st.id = g.status_id";
+// The storage tables joined as the view `grasps` joins them: the rows of a
+// set are the rowid range of its packed keys.
+constexpr const char* kGraspFrom =
+    " FROM grasp_sets s JOIN grasp_data g ON g.set_id = s.id AND g.id BETWEEN s.id << 40 AND "
+    "(s.id << 40) + 1099511627775 JOIN statuses st ON st.id = g.status_id JOIN approaches a ON "
+    "a.set_id = g.set_id AND a.i_theta = (g.id >> 30) & 1023 AND a.i_phi = (g.id >> 20) & 1023 "
+    "AND a.i_psi = (g.id >> 10) & 1023 AND a.variant = g.variant JOIN retracts r ON r.set_id = "
+    "g.set_id AND r.i_retract = g.id & 1023 AND r.variant = g.variant";
+
+// The columns that Impl::ReadGrasp reads, in its order.
+constexpr const char* kGraspColumns =
+    "SELECT g.id, s.object, s.model, s.hand, s.grasp, s.mode, a.i_theta, a.i_phi, a.i_psi, "
+    "r.i_retract, a.theta, a.phi, a.psi, r.retract, st.name, g.force_closure, g.epsilon_l1, "
+    "g.volume_l1, a.pre_px, a.pre_py, a.pre_pz, a.pre_qw, a.pre_qx, a.pre_qy, a.pre_qz, "
+    "coalesce(g.px, a.pre_px), coalesce(g.py, a.pre_py), coalesce(g.pz, a.pre_pz), "
+    "coalesce(g.qw, a.pre_qw), coalesce(g.qx, a.pre_qx), coalesce(g.qy, a.pre_qy), "
+    "coalesce(g.qz, a.pre_qz), g.joint_list_id, g.joint_values, g.n_contacts, g.sim_time, "
+    "g.robustness, g.extra";
+
+/// Grid indices are packed in 10 bits each, grasp sets in the bits above.
+constexpr int kIndexBits = 10;
+constexpr int kMaxIndex = (1 << kIndexBits) - 1;
+
+/// The rowid of a grasp: its set and grid indices packed.
+long long PackedKey(long long set_id, const GraspKey& k) {
+  return set_id << (4 * kIndexBits) | static_cast<long long>(k.i_theta) << (3 * kIndexBits) |
+         static_cast<long long>(k.i_phi) << (2 * kIndexBits) |
+         static_cast<long long>(k.i_psi) << kIndexBits | k.i_retract;
+}
+
+/// Whether the key's grid indices fit the packed key (stored keys always do).
+bool PackableKey(const GraspKey& k) {
+  for (int i : {k.i_theta, k.i_phi, k.i_psi, k.i_retract}) {
+    if (i < 0 || i > kMaxIndex) return false;
+  }
+  return true;
+}
+
+/// sim_seconds as stored in sim_time: integer nanoseconds when that reads
+/// back bitwise (a steady_clock duration in seconds does), else the double.
+std::optional<long long> SimNanoseconds(double seconds) {
+  if (!(std::abs(seconds) < 9e9)) return std::nullopt;
+  const long long ns = std::llround(seconds * 1e9);
+  if (static_cast<double>(ns) / 1e9 != seconds || std::signbit(seconds)) return std::nullopt;
+  return ns;
+}
 
 // The grasp set of a key bound at ?1 .. ?5.
 constexpr const char* kSetOfKey =
@@ -226,8 +299,11 @@ void ValidateRecord(const GraspRecord& r) {
     throw std::invalid_argument(where + ": object, model, hand and grasp must not be empty");
   }
   CheckMode(k.mode, where);
-  if (k.i_theta < 0 || k.i_phi < 0 || k.i_psi < 0 || k.i_retract < 0) {
-    throw std::invalid_argument(where + ": grid indices must be >= 0");
+  for (int i : {k.i_theta, k.i_phi, k.i_psi, k.i_retract}) {
+    if (i < 0 || i > kMaxIndex) {
+      throw std::invalid_argument(where + ": grid indices must be in 0.." +
+                                  std::to_string(kMaxIndex));
+    }
   }
   if (r.status.empty()) throw std::invalid_argument(where + ": empty status");
   for (double v : {r.theta, r.phi, r.psi, r.retract}) {
@@ -324,11 +400,6 @@ Eigen::Isometry3d PoseFromColumns(const Stmt& s, int col) {
   if (std::isfinite(n) && n > 0) X.linear() = q.normalized().toRotationMatrix();
   X.translation() = Eigen::Vector3d(s.Double(col), s.Double(col + 1), s.Double(col + 2));
   return X;
-}
-
-// Binds pose numbers at parameters first..first+6.
-void BindPose(Stmt& s, int first, const std::array<double, 7>& pose) {
-  for (int k = 0; k < 7; ++k) s.Bind(first + k, pose[k]);
 }
 
 BuildInfo ReadBuild(const Stmt& s) {
@@ -429,6 +500,14 @@ struct ExperienceDb::Impl {
   /// (a rolled-back transaction takes its new keys with it).
   struct KeyCache {
     std::map<std::string, long long> sets, statuses, joint_lists;
+    std::map<std::pair<std::string, double>, long long> links;
+    /// The stored variants of an approach (or of a retract: element 0).
+    struct Variants {
+      bool loaded = false;
+      std::map<long long, std::array<double, 10>> values;
+    };
+    std::map<std::array<long long, 4>, Variants> approaches;
+    std::map<std::array<long long, 3>, Variants> retracts;
   };
 
   /// The id of the row of `table` whose `columns` hold `values` (created
@@ -459,67 +538,151 @@ struct ExperienceDb::Impl {
     return id;
   }
 
+  /// The variant (approaches, retracts) holding the record's approach
+  /// values, created when missing: the first one whose stored values equal
+  /// the record's (==) or that is free in both tables.
+  long long VariantOf(const GraspRecord& r, long long set_id, const std::array<double, 7>& pre,
+                      KeyCache& keys) {
+    const GraspKey& k = r.key;
+    const std::array<double, 10> approach = {r.theta, r.phi,  r.psi,  pre[0], pre[1],
+                                             pre[2],  pre[3], pre[4], pre[5], pre[6]};
+    auto& a_variants = keys.approaches[{set_id, k.i_theta, k.i_phi, k.i_psi}];
+    if (!a_variants.loaded) {
+      Stmt s = Prepare(
+          "SELECT variant, theta, phi, psi, pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, "
+          "pre_qz FROM approaches WHERE set_id = ?1 AND i_theta = ?2 AND i_phi = ?3 AND i_psi = "
+          "?4 ORDER BY variant");
+      s.Bind(1, set_id).Bind(2, k.i_theta).Bind(3, k.i_phi).Bind(4, k.i_psi);
+      while (s.Step()) {
+        std::array<double, 10> v;
+        for (int c = 0; c < 10; ++c) v[c] = s.Double(c + 1);
+        a_variants.values.emplace(s.Int64(0), v);
+      }
+      a_variants.loaded = true;
+    }
+    auto& r_variants = keys.retracts[{set_id, k.i_retract, 0}];
+    if (!r_variants.loaded) {
+      Stmt s = Prepare(
+          "SELECT variant, retract FROM retracts WHERE set_id = ?1 AND i_retract = ?2 ORDER BY "
+          "variant");
+      s.Bind(1, set_id).Bind(2, k.i_retract);
+      while (s.Step()) r_variants.values.emplace(s.Int64(0), std::array<double, 10>{s.Double(1)});
+      r_variants.loaded = true;
+    }
+    for (long long v = 0;; ++v) {
+      const auto a = a_variants.values.find(v);
+      const auto t = r_variants.values.find(v);
+      const bool a_free = a == a_variants.values.end();
+      const bool t_free = t == r_variants.values.end();
+      if ((!a_free && a->second != approach) || (!t_free && t->second[0] != r.retract)) continue;
+      if (a_free) {
+        Stmt s = Prepare(
+            "INSERT INTO approaches (set_id, i_theta, i_phi, i_psi, variant, theta, phi, psi, "
+            "pre_px, pre_py, pre_pz, pre_qw, pre_qx, pre_qy, pre_qz) VALUES (?1, ?2, ?3, ?4, ?5, "
+            "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
+        s.Bind(1, set_id).Bind(2, k.i_theta).Bind(3, k.i_phi).Bind(4, k.i_psi).Bind(5, v);
+        for (int c = 0; c < 10; ++c) s.Bind(6 + c, approach[c]);
+        s.Run();
+        a_variants.values.emplace(v, approach);
+      }
+      if (t_free) {
+        Stmt s = Prepare(
+            "INSERT INTO retracts (set_id, i_retract, variant, retract) VALUES (?1, ?2, ?3, ?4)");
+        s.Bind(1, set_id).Bind(2, k.i_retract).Bind(3, v).Bind(4, r.retract);
+        s.Run();
+        r_variants.values.emplace(v, std::array<double, 10>{r.retract});
+      }
+      return v;
+    }
+  }
+
   /// Inserts one validated record (inside an open transaction); true if new.
   bool InsertOne(const GraspRecord& r, KeyCache& keys) {
     static const std::string sql = std::string(
-        "INSERT INTO grasp_data (set_id, i_theta, i_phi, i_psi, i_retract, theta, phi, psi, "
-        "retract, status_id, force_closure, epsilon_l1, volume_l1, pre_px, pre_py, pre_pz, "
-        "pre_qw, pre_qx, pre_qy, pre_qz, px, py, pz, qw, qx, qy, qz, joint_list_id, "
-        "joint_values, n_contacts, sim_seconds, robustness, extra, created_at) VALUES (?1, ?2, "
-        "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
-        "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, "
-        "CAST(strftime('%s', 'now') AS INTEGER)) ON CONFLICT (set_id, i_theta, i_phi, i_psi, "
-        "i_retract) DO NOTHING");
+        "INSERT INTO grasp_data (id, set_id, variant, status_id, force_closure, epsilon_l1, "
+        "volume_l1, px, py, pz, qw, qx, qy, qz, joint_list_id, joint_values, n_contacts, "
+        "sim_time, robustness, extra, created_after) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+        "?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, CAST(strftime('%s', 'now') "
+        "AS INTEGER) - (SELECT created_at FROM grasp_sets WHERE id = ?2)) ON CONFLICT (id) DO "
+        "NOTHING");
     const GraspKey& k = r.key;
     const long long set_id =
         KeyId("grasp_sets", {"object", "model", "hand", "grasp", "mode"},
               {k.object, k.model, k.hand, k.grasp, k.mode}, keys.sets,
               k.object + '\0' + k.model + '\0' + k.hand + '\0' + k.grasp + '\0' + k.mode);
+    const long long id = PackedKey(set_id, k);
+    {  // A key already stored is skipped before its approach is looked at.
+      Stmt e = Prepare("SELECT 1 FROM grasp_data WHERE id = ?1");
+      e.Bind(1, id);
+      if (e.Step()) return false;
+    }
     const long long status_id = KeyId("statuses", {"name"}, {r.status}, keys.statuses, r.status);
+    const std::array<double, 7> pre = PoseNumbers(r.X_OH_pregrasp);
+    const std::array<double, 7> fin = PoseNumbers(r.X_OH);
+    const long long variant = VariantOf(r, set_id, pre, keys);
     bool is_new = false;
     {
       Stmt s = Prepare(sql);
-      s.Bind(1, set_id);
-      s.Bind(2, k.i_theta).Bind(3, k.i_phi).Bind(4, k.i_psi).Bind(5, k.i_retract);
-      s.Bind(6, r.theta).Bind(7, r.phi).Bind(8, r.psi).Bind(9, r.retract);
-      s.Bind(10, status_id).Bind(11, r.force_closure ? 1 : 0);
-      s.Bind(12, r.epsilon_l1).Bind(13, r.volume_l1);
-      const std::array<double, 7> pre = PoseNumbers(r.X_OH_pregrasp);
-      const std::array<double, 7> fin = PoseNumbers(r.X_OH);
-      BindPose(s, 14, pre);
-      // A final pose bitwise equal to the pre-grasp pose (the hand never
-      // moved: unreachable approaches) is stored as NULLs, and the joint
-      // values of such a row (the preshape, the same in every such row of a
-      // grasp type) as the rest values of its joint list.
+      s.Bind(1, id).Bind(2, set_id).Bind(3, variant);
+      s.Bind(4, status_id).Bind(5, r.force_closure ? 1 : 0);
+      s.Bind(6, r.epsilon_l1).Bind(7, r.volume_l1);
+      // A number of the final pose bitwise equal to the pre-grasp pose's is
+      // stored as NULL (all of them when the hand never moved: unreachable
+      // approaches; the quaternion when it only translated); the joint
+      // values of a hand that never moved (the preshape, the same in every
+      // such row of a grasp type) as the rest values of its joint list.
       const bool moved = std::memcmp(pre.data(), fin.data(), sizeof pre) != 0;
-      if (moved) BindPose(s, 21, fin);
+      for (int c = 0; c < 7; ++c) {
+        if (std::memcmp(&pre[c], &fin[c], sizeof(double)) != 0) s.Bind(8 + c, fin[c]);
+      }
       if (!r.joints.empty()) {
         std::string values = JointValuesBlob(r);
         std::string rest;
         if (!moved) std::swap(values, rest);
-        s.Bind(28, JointListId(JointNamesJson(r), rest, keys));
-        s.BindBlobOrNull(29, values);
+        s.Bind(15, JointListId(JointNamesJson(r), rest, keys));
+        s.BindBlobOrNull(16, values);
       }
-      s.Bind(30, static_cast<int>(r.contacts.size()));
-      s.Bind(31, r.sim_seconds).Bind(32, r.robustness).BindTextOrNull(33, r.extra_json);
+      s.Bind(17, static_cast<int>(r.contacts.size()));
+      const std::optional<long long> ns = SimNanoseconds(r.sim_seconds);
+      if (ns) {
+        s.Bind(18, *ns);
+      } else {
+        s.Bind(18, r.sim_seconds);
+      }
+      s.Bind(19, r.robustness).BindTextOrNull(20, r.extra_json);
       s.Run();
       is_new = sqlite3_changes(db) == 1;
     }
     if (is_new) {
-      const long long id = sqlite3_last_insert_rowid(db);
       Stmt c = Prepare(
-          "INSERT INTO contacts (grasp_id, idx, link, px, py, pz, nx, ny, nz, mu) "
-          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+          "INSERT INTO contact_data (grasp_id, idx, link_id, px, py, pz, nx, ny, nz) "
+          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
       for (size_t i = 0; i < r.contacts.size(); ++i) {
         const ContactRecord& ct = r.contacts[i];
+        const long long link_id = ContactLinkId(ct, keys);
         c.Reset();
-        c.Bind(1, id).Bind(2, static_cast<int>(i)).Bind(3, ct.link);
+        c.Bind(1, id).Bind(2, static_cast<int>(i)).Bind(3, link_id);
         c.Bind(4, ct.p_OC.x()).Bind(5, ct.p_OC.y()).Bind(6, ct.p_OC.z());
-        c.Bind(7, ct.n_OC.x()).Bind(8, ct.n_OC.y()).Bind(9, ct.n_OC.z()).Bind(10, ct.mu);
+        c.Bind(7, ct.n_OC.x()).Bind(8, ct.n_OC.y()).Bind(9, ct.n_OC.z());
         c.Run();
       }
     }
     return is_new;
+  }
+
+  /// The id of the contact_links row (link, mu), created when missing.
+  long long ContactLinkId(const ContactRecord& c, KeyCache& keys) {
+    const auto key = std::make_pair(c.link, c.mu);
+    const auto it = keys.links.find(key);
+    if (it != keys.links.end()) return it->second;
+    for (const char* sql :
+         {"INSERT INTO contact_links (link, mu) VALUES (?1, ?2) ON CONFLICT DO NOTHING",
+          "SELECT id FROM contact_links WHERE link = ?1 AND mu = ?2"}) {
+      Stmt s = Prepare(sql);
+      s.Bind(1, c.link).Bind(2, c.mu);
+      if (s.Step()) return keys.links.emplace(key, s.Int64(0)).first->second;
+    }
+    throw std::runtime_error("no id in table contact_links");
   }
 
   /// The id of the joint_lists row (names, rest), created when missing.
@@ -587,7 +750,8 @@ struct ExperienceDb::Impl {
   std::vector<ContactRecord> LoadContacts(long long grasp_id) {
     std::vector<ContactRecord> out;
     Stmt s = Prepare(
-        "SELECT link, px, py, pz, nx, ny, nz, mu FROM contacts WHERE grasp_id = ?1 ORDER BY idx");
+        "SELECT l.link, c.px, c.py, c.pz, c.nx, c.ny, c.nz, l.mu FROM contact_data c JOIN "
+        "contact_links l ON l.id = c.link_id WHERE c.grasp_id = ?1 ORDER BY c.idx");
     s.Bind(1, grasp_id);
     while (s.Step()) {
       ContactRecord c;
@@ -600,7 +764,7 @@ struct ExperienceDb::Impl {
     return out;
   }
 
-  /// Reads the grasp row at the current step of `s` (columns kGraspSelect).
+  /// Reads the grasp row at the current step of `s` (columns kGraspColumns).
   GraspRecord ReadGrasp(const Stmt& s, long long* id) {
     GraspRecord r;
     *id = s.Int64(0);
@@ -614,10 +778,13 @@ struct ExperienceDb::Impl {
     r.epsilon_l1 = s.Double(16);
     r.volume_l1 = s.Double(17);
     r.X_OH_pregrasp = PoseFromColumns(s, 18);
-    r.X_OH = s.IsNull(25) ? r.X_OH_pregrasp : PoseFromColumns(s, 25);
+    r.X_OH = PoseFromColumns(s, 25);
     r.joints = ReadJoints(s, 32);
     // column 34: n_contacts (the contacts themselves are loaded on demand)
-    r.sim_seconds = s.IsNull(35) ? 0.0 : s.Double(35);
+    // sim_time: nanoseconds (INTEGER) or seconds (REAL); see SimNanoseconds.
+    r.sim_seconds = s.IsNull(35)      ? 0.0
+                    : s.IsInteger(35) ? static_cast<double>(s.Int64(35)) / 1e9
+                                      : s.Double(35);
     r.robustness = s.OptDouble(36);
     r.extra_json = s.Text(37);
     return r;
@@ -780,7 +947,11 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
   if (h.user_version != kSchemaVersion) {
     throw core::InputError("experience database " + Quoted(impl.path) + " has schema version " +
                            std::to_string(h.user_version) + "; this graspx reads version " +
-                           std::to_string(kSchemaVersion));
+                           std::to_string(kSchemaVersion) +
+                           (h.user_version > 0 && h.user_version < kSchemaVersion
+                                ? " (an older layout: rebuild it, graspx build with the same "
+                                  "grids gives the same rows)"
+                                : ""));
   }
   // The meta table must agree with the header.
   sqlite3_stmt* stmt = nullptr;
@@ -799,9 +970,11 @@ void CheckHeader(ExperienceDb::Impl& impl, const HeaderInfo& h) {
   // Every table of the schema must be there (a file whose header is right
   // but whose tables were dropped is not a database of this schema).
   const std::pair<const char*, const char*> parts[] = {
-      {"table", "objects"},    {"table", "hands"},    {"table", "builds"},
-      {"table", "grasp_sets"}, {"table", "statuses"}, {"table", "joint_lists"},
-      {"table", "grasp_data"}, {"table", "contacts"}, {"view", "grasps"}};
+      {"table", "objects"},       {"table", "hands"},        {"table", "builds"},
+      {"table", "grasp_sets"},    {"table", "statuses"},     {"table", "joint_lists"},
+      {"table", "approaches"},    {"table", "retracts"},     {"table", "grasp_data"},
+      {"table", "contact_links"}, {"table", "contact_data"}, {"view", "grasps"},
+      {"view", "contacts"}};
   for (const auto& [type, name] : parts) {
     stmt = nullptr;
     bool found = false;
@@ -1019,11 +1192,16 @@ std::set<std::tuple<int, int, int, int>> ExperienceDb::ExistingKeys(const std::s
                                                                     const std::string& grasp,
                                                                     const std::string& mode) const {
   std::set<std::tuple<int, int, int, int>> keys;
-  Stmt s = impl_->Prepare(
-      std::string("SELECT i_theta, i_phi, i_psi, i_retract FROM grasp_data WHERE set_id = ") +
-      kSetOfKey);
+  Stmt s = impl_->Prepare(std::string("SELECT g.id FROM grasp_sets s JOIN grasp_data g ON g.id "
+                                      "BETWEEN s.id << 40 AND (s.id << 40) + 1099511627775 "
+                                      "WHERE s.id = ") +
+                          kSetOfKey);
   s.Bind(1, object).Bind(2, model).Bind(3, hand).Bind(4, grasp).Bind(5, mode);
-  while (s.Step()) keys.emplace(s.Int(0), s.Int(1), s.Int(2), s.Int(3));
+  while (s.Step()) {
+    const long long id = s.Int64(0);
+    auto index = [id](int k) { return static_cast<int>(id >> (k * kIndexBits)) & kMaxIndex; };
+    keys.emplace(index(3), index(2), index(1), index(0));
+  }
   return keys;
 }
 
@@ -1043,7 +1221,7 @@ void ExperienceDb::ForEachGrasp(const GraspFilter& filter,
                                 const std::function<void(const GraspRecord&)>& visit) const {
   std::vector<std::string> params;
   const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/true);
-  Stmt s = impl_->PrepareOwned(kGraspSelect + tail);
+  Stmt s = impl_->PrepareOwned(std::string(kGraspColumns) + kGraspFrom + tail);
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   while (s.Step()) {
     long long id = 0;
@@ -1058,13 +1236,14 @@ void ExperienceDb::ForEachGraspSummary(
   std::vector<std::string> params;
   const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/true);
   Stmt s = impl_->PrepareOwned(
-      "SELECT s.object, s.model, s.hand, s.grasp, s.mode, g.i_theta, g.i_phi, g.i_psi, "
-      "g.i_retract, g.theta, g.phi, g.psi, g.retract, g.force_closure, g.epsilon_l1, "
-      "g.volume_l1, g.robustness, g.px, g.py, g.pz, g.qw, g.qx, g.qy, g.qz, g.pre_px, g.pre_py, "
-      "g.pre_pz, g.pre_qw, g.pre_qx, g.pre_qy, g.pre_qz, g.joint_list_id, g.joint_values FROM "
-      "grasp_data g JOIN grasp_sets s ON s.id = g.set_id JOIN statuses st ON st.id = "
-      "g.status_id" +
-      tail);
+      std::string("SELECT s.object, s.model, s.hand, s.grasp, s.mode, a.i_theta, a.i_phi, "
+                  "a.i_psi, r.i_retract, a.theta, a.phi, a.psi, r.retract, g.force_closure, "
+                  "g.epsilon_l1, g.volume_l1, g.robustness, coalesce(g.px, a.pre_px), "
+                  "coalesce(g.py, a.pre_py), coalesce(g.pz, a.pre_pz), coalesce(g.qw, a.pre_qw), "
+                  "coalesce(g.qx, a.pre_qx), coalesce(g.qy, a.pre_qy), coalesce(g.qz, a.pre_qz), "
+                  "a.pre_px, a.pre_py, a.pre_pz, a.pre_qw, a.pre_qx, a.pre_qy, a.pre_qz, "
+                  "g.joint_list_id, g.joint_values") +
+      kGraspFrom + tail);
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   GraspSummary g;
   while (s.Step()) {
@@ -1078,7 +1257,7 @@ void ExperienceDb::ForEachGraspSummary(
     g.volume_l1 = s.Double(15);
     g.robustness = s.OptDouble(16);
     g.X_OH_pregrasp = PoseFromColumns(s, 24);
-    g.X_OH = s.IsNull(17) ? g.X_OH_pregrasp : PoseFromColumns(s, 17);
+    g.X_OH = PoseFromColumns(s, 17);
     g.joints = impl_->ReadJoints(s, 31);
     if (!visit(g)) return;
   }
@@ -1099,11 +1278,11 @@ std::vector<GraspRecord> ExperienceDb::LoadGrasps(const GraspFilter& filter) con
 }
 
 std::optional<GraspRecord> ExperienceDb::FindGrasp(const GraspKey& key, bool with_contacts) const {
-  Stmt s = impl_->Prepare(std::string(kGraspSelect) + " WHERE g.set_id = " + kSetOfKey +
-                          " AND g.i_theta = ?6 AND g.i_phi = ?7 AND g.i_psi = ?8 AND "
-                          "g.i_retract = ?9");
+  if (!PackableKey(key)) return std::nullopt;
+  Stmt s = impl_->Prepare(std::string(kGraspColumns) + kGraspFrom + " WHERE g.id = (" + kSetOfKey +
+                          " << 40) + ?6");
   s.Bind(1, key.object).Bind(2, key.model).Bind(3, key.hand).Bind(4, key.grasp).Bind(5, key.mode);
-  s.Bind(6, key.i_theta).Bind(7, key.i_phi).Bind(8, key.i_psi).Bind(9, key.i_retract);
+  s.Bind(6, PackedKey(0, key));
   if (!s.Step()) return std::nullopt;
   long long id = 0;
   GraspRecord r = impl_->ReadGrasp(s, &id);
@@ -1115,8 +1294,9 @@ long long ExperienceDb::CountGrasps(const GraspFilter& filter) const {
   std::vector<std::string> params;
   const std::string tail = Impl::FilterSql(filter, &params, /*with_order=*/false);
   Stmt s = impl_->Prepare(
-      "SELECT count(*) FROM (SELECT 1 FROM grasp_data g JOIN grasp_sets s ON s.id = g.set_id JOIN "
-      "statuses st ON st.id = g.status_id" +
+      std::string("SELECT count(*) FROM (SELECT 1 FROM grasp_sets s JOIN grasp_data g ON "
+                  "g.set_id = s.id AND g.id BETWEEN s.id << 40 AND (s.id << 40) + "
+                  "1099511627775 JOIN statuses st ON st.id = g.status_id") +
       tail + ")");
   for (size_t i = 0; i < params.size(); ++i) s.Bind(static_cast<int>(i + 1), params[i]);
   s.Step();
@@ -1138,12 +1318,11 @@ int ExperienceDb::UpdateRobustness(const std::vector<std::pair<GraspKey, double>
   Transaction tx(*impl_);
   int updated = 0;
   for (const auto& [key, value] : values) {
-    Stmt s = impl_->Prepare(std::string("UPDATE grasp_data SET robustness = ?10 WHERE set_id = ") +
-                            kSetOfKey +
-                            " AND i_theta = ?6 AND i_phi = ?7 AND i_psi = ?8 AND i_retract = ?9");
+    if (!PackableKey(key)) continue;
+    Stmt s = impl_->Prepare(std::string("UPDATE grasp_data SET robustness = ?7 WHERE id = (") +
+                            kSetOfKey + " << 40) + ?6");
     s.Bind(1, key.object).Bind(2, key.model).Bind(3, key.hand).Bind(4, key.grasp);
-    s.Bind(5, key.mode).Bind(6, key.i_theta).Bind(7, key.i_phi).Bind(8, key.i_psi);
-    s.Bind(9, key.i_retract).Bind(10, value);
+    s.Bind(5, key.mode).Bind(6, PackedKey(0, key)).Bind(7, value);
     s.Run();
     updated += sqlite3_changes(impl_->db);
   }

@@ -121,8 +121,9 @@ TEST(ExperienceDb, CreatesSchemaWithDocumentedColumns) {
         "extra",     "build_id", "created_at", "n_contacts"}) {
     EXPECT_TRUE(columns.count(c)) << c;
   }
-  for (const char* t : {"grasp_data", "grasp_sets", "statuses", "joint_lists", "contacts",
-                        "objects", "hands", "builds", "meta"}) {
+  for (const char* t :
+       {"grasp_data", "grasp_sets", "statuses", "joint_lists", "approaches", "retracts",
+        "contact_links", "contact_data", "objects", "hands", "builds", "meta"}) {
     EXPECT_EQ(raw.Scalar(std::string("SELECT count(*) FROM sqlite_schema WHERE type='table' AND "
                                      "name='") +
                          t + "'"),
@@ -131,6 +132,14 @@ TEST(ExperienceDb, CreatesSchemaWithDocumentedColumns) {
   }
   EXPECT_EQ(raw.Scalar("SELECT count(*) FROM sqlite_schema WHERE type='view' AND name='grasps'"),
             1);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM sqlite_schema WHERE type='view' AND name='contacts'"),
+            1);
+  std::set<std::string> contact_columns;
+  for (const auto& row : raw.Rows("SELECT name FROM pragma_table_info('contacts')")) {
+    contact_columns.insert(row[0]);
+  }
+  EXPECT_EQ(contact_columns, (std::set<std::string>{"grasp_id", "idx", "link", "px", "py", "pz",
+                                                    "nx", "ny", "nz", "mu"}));
   // At rest (the last writer closed it) in rollback-journal mode: readers
   // create no -wal and -shm files.
   EXPECT_EQ(raw.Rows("PRAGMA journal_mode")[0][0], "delete");
@@ -206,6 +215,74 @@ TEST(ExperienceDb, RoundTripsAllFields) {
   EXPECT_TRUE(quat.toRotationMatrix().isApprox(records[1].X_OH.linear(), 1e-12));
 }
 
+// Schema 3 stores an approach (angles, pre-grasp pose) once per grid indices
+// (i_theta, i_phi, i_psi) and a retract once per i_retract; records of the
+// same indices with other values get another variant, and all read back
+// bitwise.
+TEST(ExperienceDb, SharesApproachesAndKeepsVariantsExact) {
+  ScratchDir dir;
+  auto db = ExperienceDb::Open(dir / "x.db", OpenMode::kReadWrite);
+  std::vector<GraspRecord> records;
+  GraspRecord base = MakeRecord(7);
+  for (int i_retract = 0; i_retract < 4; ++i_retract) {
+    GraspRecord r = base;
+    r.key.i_retract = i_retract;
+    r.retract = 0.01 + 0.005 * i_retract;
+    // A steady_clock duration in seconds: nanoseconds / 1e9.
+    r.sim_seconds = static_cast<double>(123456 + i_retract) / 1e9;
+    records.push_back(r);
+  }
+  // The same indices as records[1] in another set: shares nothing.
+  records.push_back(records[1]);
+  records.back().key.grasp = "precision";
+  // Same approach indices, other pre-grasp pose, and an unstorable-as-ns time.
+  GraspRecord other = base;
+  other.key.i_retract = 9;
+  other.retract = 0.01;  // the value of i_retract 0, not of 9: a new retract row
+  other.X_OH_pregrasp.translation().x() += 1e-15;
+  other.sim_seconds = 0.1 + 1e-17 * 3;
+  records.push_back(other);
+  GraspRecord negative = base;
+  negative.key.i_retract = 10;
+  negative.theta = -0.0;
+  negative.sim_seconds = 1.0 / 3.0;
+  records.push_back(negative);
+  EXPECT_EQ(db.InsertBatch(records), 7);
+  for (const auto& r : records) {
+    const auto found = db.FindGrasp(r.key);
+    ASSERT_TRUE(found.has_value()) << r.key.i_retract;
+    ExpectSameRecord(r, *found);
+  }
+  RawDb raw(dir / "x.db");
+  // mug/wrap: variant 0 (records 0-3), 1 (record 5), 2 (record 6);
+  // mug/precision: variant 0 (record 4).
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM approaches WHERE variant = 0"), 2);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM approaches WHERE variant = 1"), 1);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM approaches WHERE variant = 2"), 1);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM retracts"), 4 + 1 + 1 + 1);
+  EXPECT_EQ(raw.Scalar("SELECT count(*) FROM grasp_data WHERE typeof(sim_time) = 'integer'"), 5);
+  // The view presents every value as stored (read as doubles, not as text).
+  sqlite3_stmt* stmt = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(raw.get(),
+                               "SELECT theta, retract, pre_px, sim_seconds FROM grasps WHERE "
+                               "grasp = ?1 AND i_theta = ?2 AND i_phi = ?3 AND i_psi = ?4 AND "
+                               "i_retract = ?5",
+                               -1, &stmt, nullptr),
+            SQLITE_OK);
+  for (const auto& r : records) {
+    sqlite3_reset(stmt);
+    sqlite3_bind_text(stmt, 1, r.key.grasp.c_str(), -1, SQLITE_TRANSIENT);
+    const int indices[4] = {r.key.i_theta, r.key.i_phi, r.key.i_psi, r.key.i_retract};
+    for (int k = 0; k < 4; ++k) sqlite3_bind_int(stmt, 2 + k, indices[k]);
+    ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW) << r.key.i_retract;
+    EXPECT_EQ(sqlite3_column_double(stmt, 0), r.theta);
+    EXPECT_EQ(sqlite3_column_double(stmt, 1), r.retract);
+    EXPECT_EQ(sqlite3_column_double(stmt, 2), r.X_OH_pregrasp.translation().x());
+    EXPECT_EQ(sqlite3_column_double(stmt, 3), r.sim_seconds) << r.key.i_retract;
+  }
+  sqlite3_finalize(stmt);
+}
+
 TEST(ExperienceDb, InsertBatchIsIdempotentAndAtomic) {
   ScratchDir dir;
   auto db = ExperienceDb::Open(dir / "x.db", OpenMode::kReadWrite);
@@ -237,8 +314,9 @@ TEST(ExperienceDb, InsertBatchIsIdempotentAndAtomic) {
             0);
   // An invalid record anywhere rejects the whole batch.
   const long long before = db.CountGrasps();
-  for (auto bad : {std::string("mode"), std::string("object"), std::string("extra"),
-                   std::string("robustness"), std::string("joints"), std::string("pose")}) {
+  for (auto bad :
+       {std::string("mode"), std::string("object"), std::string("extra"), std::string("robustness"),
+        std::string("joints"), std::string("pose"), std::string("index")}) {
     auto batch = MakeRecords(300, 5);
     if (bad == "mode") batch[3].key.mode = "kinematics";
     if (bad == "object") batch[3].key.object = "";
@@ -246,6 +324,7 @@ TEST(ExperienceDb, InsertBatchIsIdempotentAndAtomic) {
     if (bad == "robustness") batch[3].robustness = 1.5;
     if (bad == "joints") batch[3].joints.push_back(batch[3].joints[0]);
     if (bad == "pose") batch[3].X_OH.linear() *= 2.0;  // a scaling is not a pose
+    if (bad == "index") batch[3].key.i_psi = 1024;     // beyond the packed key's 10 bits
     EXPECT_THROW(db.InsertBatch(batch), std::invalid_argument) << bad;
     EXPECT_EQ(db.CountGrasps(), before) << bad;
   }
@@ -555,7 +634,7 @@ TEST(ExperienceDb, RejectsForeignAndBrokenFiles) {
   }
   const std::string v1 = ReadFile(dir / "v1.db");
   ExpectInvalid(dir / "v1.db", OpenMode::kReadOnly,
-                "schema version 1; this graspx reads version 2");
+                "schema version 1; this graspx reads version 3 (an older layout: rebuild it");
   ExpectInvalid(dir / "v1.db", OpenMode::kReadWrite, "schema version 1");
   EXPECT_EQ(ReadFile(dir / "v1.db"), v1);
   // Header right but meta table missing.

@@ -28,7 +28,7 @@
 namespace graspx::database {
 
 /// Schema version stored in `PRAGMA user_version` and table `meta`.
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 /// `PRAGMA application_id` of graspx databases ("GRSP").
 inline constexpr int kApplicationId = 0x47525350;
 
@@ -106,8 +106,9 @@ class ExperienceDb {
   /// is linked to the build of the same key, if RecordBuild was called.
   /// @returns the number of new rows.
   /// @throws std::invalid_argument on a read-only database, an empty key
-  ///   field, a mode other than "kinematic"/"dynamic", or invalid extra_json;
-  ///   nothing is written then.
+  ///   field, a mode other than "kinematic"/"dynamic", a grid index outside
+  ///   0..1023 (the packed key of schema 3), or invalid extra_json; nothing
+  ///   is written then.
   int InsertBatch(const std::vector<GraspRecord>& records);
   /// Grasps matching `filter`, best first.
   /// @throws std::invalid_argument for an unknown filter.order_by.

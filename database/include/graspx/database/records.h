@@ -35,7 +35,7 @@ struct GraspKey {
   std::string hand;    ///< hand name, e.g. "barrett"
   std::string grasp;   ///< grasp type, e.g. "wrap"
   std::string mode;    ///< "kinematic" or "dynamic"
-  int i_theta = 0;     ///< grid index of theta
+  int i_theta = 0;     ///< grid index of theta (every index: 0 .. 1023)
   int i_phi = 0;       ///< grid index of phi
   int i_psi = 0;       ///< grid index of psi
   int i_retract = 0;   ///< grid index of the retract distance (0 for power grasps)
