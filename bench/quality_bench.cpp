@@ -129,7 +129,7 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-void PrintTable() {
+void PrintEpsilonTable() {
   std::printf(
       "| contacts | sets | fast median us (max) | qhull median us (max) | speed-up of medians | "
       "iterations median (max) | facets created median |\n|---|---|---|---|---|---|---|\n");
@@ -148,6 +148,10 @@ void PrintTable() {
                 *std::max_element(tq.begin(), tq.end()), Median(tq) / Median(tf), Median(it),
                 *std::max_element(it.begin(), it.end()), Median(fc));
   }
+  std::fflush(stdout);
+}
+
+void PrintVolumeTable() {
   std::printf(
       "\n| contacts | sets | fast volume median us (max) | qhull volume median us (max) | "
       "speed-up of medians | facets median | facets created median | worst relative "
@@ -176,17 +180,20 @@ void PrintTable() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // --no_table skips the per-set table (e.g. to profile one benchmark).
-  bool table = true;
+  // --no_table skips the per-set tables (e.g. to profile one benchmark),
+  // --table=epsilon or --table=volume prints one of them only.
+  std::string table = "all";
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--no_table") {
-      table = false;
+    const std::string arg = argv[i];
+    if (arg == "--no_table" || arg.rfind("--table=", 0) == 0) {
+      table = arg == "--no_table" ? "none" : arg.substr(8);
       for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
       --argc;
       break;
     }
   }
-  if (table) PrintTable();
+  if (table == "all" || table == "epsilon") PrintEpsilonTable();
+  if (table == "all" || table == "volume") PrintVolumeTable();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
