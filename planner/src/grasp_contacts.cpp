@@ -15,13 +15,13 @@ constexpr double kSurfaceTolerance = 1e-6;
 
 /// The region's points on a primitive part of the object.
 std::vector<Vector3d> PrimitiveRegion(const SimModel& m, int link, const LinkDistance& d,
-                                      const Vector3d& n_out, const Isometry3d& X_OL) {
+                                      const Vector3d& n_out, const Isometry3d& X_OL, double tol) {
   const geometry::Shape link_shape = geometry::Placed(m.links[link].shapes[d.shape], X_OL);
   const geometry::SurfaceFeature a =
       geometry::FeatureAt(link_shape, d.p_O_link, -n_out, kSurfaceTolerance);
   const geometry::SurfaceFeature b =
       geometry::FeatureAt(m.object.primitives()[d.part], d.p_O_object, n_out, kSurfaceTolerance);
-  return geometry::ContactRegion(a, b, d.p_O_object, n_out, m.options.contact_tolerance);
+  return geometry::ContactRegion(a, b, d.p_O_object, n_out, tol);
 }
 
 /// The region's points on a mesh: the vertices of the triangles near the
@@ -29,8 +29,8 @@ std::vector<Vector3d> PrimitiveRegion(const SimModel& m, int link, const LinkDis
 /// feature's points that lie within the tolerance of the mesh (projected
 /// onto it), reduced to their hull's vertices.
 std::vector<Vector3d> MeshRegion(const SimModel& m, int link, const LinkDistance& d,
-                                 const Vector3d& n_out, const Isometry3d& X_OL, int* queries) {
-  const double tol = m.options.contact_tolerance;
+                                 const Vector3d& n_out, const Isometry3d& X_OL, double tol,
+                                 int* queries) {
   const auto& shape = m.links[link].shapes[d.shape];
   const geometry::PlacedConvex placed{&m.links[link].convex[d.shape], X_OL * shape.X_FS};
   const auto& mesh = m.object.mesh();
@@ -64,44 +64,49 @@ std::vector<Vector3d> MeshRegion(const SimModel& m, int link, const LinkDistance
 
 }  // namespace
 
-std::vector<GraspContact> ObjectContacts(const SimModel& m, SimState* s) {
-  const double tol = m.options.contact_tolerance;
-  std::vector<GraspContact> out;
+void LinkObjectContacts(const SimModel& m, int l, const Isometry3d& X_OL, double tol, int* queries,
+                        std::vector<GraspContact>* out, const LinkQueries* last_queries) {
   const int n_parts = m.mesh ? 1 : static_cast<int>(m.parts.size());
-  for (int l = 0; l < m.hand.num_links(); ++l) {
-    const Isometry3d& X_OL = s->X_OL[l];
-    for (int sh = 0; sh < static_cast<int>(m.links[l].shapes.size()); ++sh) {
-      for (int p = 0; p < n_parts; ++p) {
-        // The closing's last query of this shape, when it was made at this pose.
-        const ShapeQuery* last = m.mesh && sh < static_cast<int>(s->last_queries[l].size())
-                                     ? &s->last_queries[l][sh]
-                                     : nullptr;
-        if (last && m.KnownApart(l, sh, X_OL, *last)) continue;
-        const LinkDistance d = m.ShapePartDistance(l, sh, m.mesh ? -1 : p, X_OL, &s->queries, last);
-        if (d.distance >= tol) continue;
-        const Vector3d n_out = m.OutwardNormal(d);
-        const std::vector<Vector3d> region = m.mesh ? MeshRegion(m, l, d, n_out, X_OL, &s->queries)
-                                                    : PrimitiveRegion(m, l, d, n_out, X_OL);
-        for (const Vector3d& p_OC : region) {
-          // The same point with the same normal from another shape or part
-          // of the link (a shared face, an overlap) counts once.
-          const bool duplicate = std::any_of(out.begin(), out.end(), [&](const GraspContact& c) {
-            return c.link == l && (c.contact.p_OC - p_OC).norm() < 3.2e-4 &&
-                   (-c.contact.n_OC).dot(n_out) > std::cos(geometry::kContactAngleTolerance);
-          });
-          if (duplicate) continue;
-          GraspContact gc;
-          gc.link = l;
-          gc.gap = std::max(0.0, d.distance);
-          gc.contact.p_OC = p_OC;
-          gc.contact.n_OC = -n_out;
-          gc.contact.mu = m.ContactFriction(l, X_OL, p_OC);
-          gc.contact.link = m.hand.link(l).name;
-          out.push_back(gc);
-        }
+  for (int sh = 0; sh < static_cast<int>(m.links[l].shapes.size()); ++sh) {
+    for (int p = 0; p < n_parts; ++p) {
+      // The closing's last query of this shape, when it was made at this pose.
+      const ShapeQuery* last = m.mesh && last_queries && sh < static_cast<int>(last_queries->size())
+                                   ? &(*last_queries)[sh]
+                                   : nullptr;
+      if (last && m.KnownApart(l, sh, X_OL, *last)) continue;
+      const LinkDistance d = m.ShapePartDistance(l, sh, m.mesh ? -1 : p, X_OL, queries, last);
+      if (d.distance >= tol || d.distance < 0)
+        continue;  // apart, or intersecting: no nearest points
+      const Vector3d n_out = m.OutwardNormal(d);
+      const std::vector<Vector3d> region = m.mesh ? MeshRegion(m, l, d, n_out, X_OL, tol, queries)
+                                                  : PrimitiveRegion(m, l, d, n_out, X_OL, tol);
+      for (const Vector3d& p_OC : region) {
+        // The same point with the same normal from another shape or part
+        // of the link (a shared face, an overlap) counts once.
+        const bool duplicate = std::any_of(out->begin(), out->end(), [&](const GraspContact& c) {
+          return c.link == l && (c.contact.p_OC - p_OC).norm() < 3.2e-4 &&
+                 (-c.contact.n_OC).dot(n_out) > std::cos(geometry::kContactAngleTolerance);
+        });
+        if (duplicate) continue;
+        GraspContact gc;
+        gc.link = l;
+        gc.gap = std::max(0.0, d.distance);
+        gc.contact.p_OC = p_OC;
+        gc.contact.n_OC = -n_out;
+        gc.contact.mu = m.ContactFriction(l, X_OL, p_OC);
+        gc.contact.link = m.hand.link(l).name;
+        out->push_back(gc);
       }
     }
   }
+}
+
+std::vector<GraspContact> ObjectContacts(const SimModel& m, SimState* s) {
+  std::vector<GraspContact> out;
+  for (int l = 0; l < m.hand.num_links(); ++l)
+    LinkObjectContacts(
+        m, l, s->X_OL[l], m.options.contact_tolerance, &s->queries, &out,
+        l < static_cast<int>(s->last_queries.size()) ? &s->last_queries[l] : nullptr);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 #include "graspx/hands/kinematics.h"
@@ -73,6 +74,25 @@ double GraspSimulator::HandObjectDistance(const Isometry3d& X_OH, const VectorXd
     best = std::min(best, data_->ObjectDistance(l, X_OL[l], &queries).distance);
   }
   return best;
+}
+
+std::vector<GraspContact> GraspSimulator::LinkContacts(int link, const Isometry3d& X_OL,
+                                                       double tolerance) const {
+  if (link < 0 || link >= data_->hand.num_links())
+    throw std::out_of_range("GraspSimulator::LinkContacts: no link " + std::to_string(link));
+  if (!X_OL.matrix().allFinite() || !(tolerance > 0) || !std::isfinite(tolerance))
+    throw std::invalid_argument("GraspSimulator::LinkContacts: non-finite pose or tolerance <= 0");
+  std::vector<GraspContact> out;
+  int queries = 0;
+  internal::LinkObjectContacts(*data_, link, X_OL, tolerance, &queries, &out);
+  return out;
+}
+
+double GraspSimulator::LinkObjectDistance(int link, const Isometry3d& X_OL) const {
+  if (link < 0 || link >= data_->hand.num_links())
+    throw std::out_of_range("GraspSimulator::LinkObjectDistance: no link " + std::to_string(link));
+  int queries = 0;
+  return data_->ObjectDistance(link, X_OL, &queries).distance;
 }
 
 double GraspSimulator::HandLowestPoint(const Isometry3d& X_OH, const VectorXd& joints) const {

@@ -64,6 +64,14 @@ void Close(const SimModel& model, const hands::GraspType& grasp, SimState* state
 /// into the object and the friction of the link's material at that point.
 std::vector<GraspContact> ObjectContacts(const SimModel& model, SimState* state);
 
+/// As ObjectContacts for one link at X_OL within `tolerance` (m), appended to
+/// `out`; a shape that intersects a part (no nearest points) gives none.
+/// `last_queries`: the link's last closing queries (SimState::last_queries),
+/// reused where made at this pose, or null.
+void LinkObjectContacts(const SimModel& model, int link, const Isometry3d& X_OL, double tolerance,
+                        int* queries, std::vector<GraspContact>* out,
+                        const LinkQueries* last_queries = nullptr);
+
 /// True when some link lies within the contact tolerance of the table.
 bool TouchesTable(const SimModel& model, const SimState& state);
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "../test_util.h"
+#include "graspx/hands/kinematics.h"
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
 
@@ -385,6 +386,42 @@ TEST(GraspSimulatorBuiltins, OutcomesAreStableUnderTinyPerturbationsOfThePose) {
       EXPECT_NEAR(out.quality.epsilon_l1, again.quality.epsilon_l1, 1e-6);
     }
   }
+}
+
+// LinkContacts (the dynamic judgement's contact detector) at the final
+// grasp's link poses gives exactly the final grasp's contacts, link by
+// link; a bad link index or tolerance throws.
+TEST(GraspSimulatorBuiltins, LinkContactsAtTheFinalPosesAreTheGraspsContacts) {
+  const objects::Object box = objects::LoadObject("rice_box", "full");
+  const auto& hand = hands::BuiltinHand("barrett");
+  const GraspSimulator sim(box, hand);
+  const auto& g = hand.FindGraspType("wrap");
+  int checked = 0;
+  for (const Approach& a : ApproachGrid::Parse("5x9x3", false).All()) {
+    const GraspOutcome out = sim.Simulate(g, a);
+    if (out.status != GraspStatus::kForceClosure && out.status != GraspStatus::kNoForceClosure)
+      continue;
+    const auto X_HL = hands::ForwardKinematics(hand, out.joints);
+    std::vector<GraspContact> again;
+    for (int l = 0; l < hand.num_links(); ++l) {
+      EXPECT_GE(sim.LinkObjectDistance(l, out.X_OH * X_HL[l]), 0.0);
+      for (const auto& c : sim.LinkContacts(l, out.X_OH * X_HL[l], sim.options().contact_tolerance))
+        again.push_back(c);
+    }
+    ASSERT_EQ(again.size(), out.contacts.size()) << a.theta << " " << a.phi << " " << a.psi;
+    for (std::size_t i = 0; i < again.size(); ++i) {
+      EXPECT_EQ(again[i].link, out.contacts[i].link);
+      EXPECT_NEAR((again[i].contact.p_OC - out.contacts[i].contact.p_OC).norm(), 0.0, 1e-12);
+      EXPECT_NEAR((again[i].contact.n_OC - out.contacts[i].contact.n_OC).norm(), 0.0, 1e-12);
+      EXPECT_EQ(again[i].contact.mu, out.contacts[i].contact.mu);
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+  EXPECT_THROW(sim.LinkContacts(-1, Isometry3d::Identity(), 1e-4), std::out_of_range);
+  EXPECT_THROW(sim.LinkContacts(0, Isometry3d::Identity(), 0.0), std::invalid_argument);
+  EXPECT_THROW(sim.LinkObjectDistance(hand.num_links(), Isometry3d::Identity()),
+               std::out_of_range);
 }
 
 TEST(GraspSimulatorBuiltins, EveryHandAndGraspTypeRunsOnEveryBuiltinObject) {

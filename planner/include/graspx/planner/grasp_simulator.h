@@ -169,6 +169,21 @@ class GraspSimulator {
   /// Smallest distance (m) between the hand at X_OH with joint positions
   /// `joints` and the object (negative when they intersect).
   double HandObjectDistance(const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joints) const;
+  /// The contacts of hand link `link` placed at X_OL (link frame in O) with
+  /// the object by the rule of the final grasp (ObjectContacts of Simulate):
+  /// one per vertex of every contact region of a link shape within
+  /// `tolerance` (m) of an object part, on the object's surface, normal into
+  /// the object, with the friction there. A shape that intersects a part
+  /// (no nearest points) gives none there. The dynamic judgement uses it
+  /// (docs/dynamics.md, "Judgement").
+  /// @throws std::out_of_range for a bad link index; std::invalid_argument
+  ///   for a non-finite pose or tolerance <= 0.
+  std::vector<GraspContact> LinkContacts(int link, const Eigen::Isometry3d& X_OL,
+                                         double tolerance) const;
+  /// Certified lower bound on the distance (m) between hand link `link` at
+  /// X_OL and the object; negative when they intersect.
+  /// @throws std::out_of_range for a bad link index.
+  double LinkObjectDistance(int link, const Eigen::Isometry3d& X_OL) const;
   /// Lowest point (z_O, m) of the hand's collision geometry at X_OH, joints.
   double HandLowestPoint(const Eigen::Isometry3d& X_OH, const Eigen::VectorXd& joints) const;
 
