@@ -45,6 +45,12 @@ HandMaterials HandMaterialsOf(const hands::HandModel& hand, const std::string& o
 /// two do not overlap.
 std::pair<double, double> JointRange(const hands::HandModel& hand, int joint);
 
+/// The margin (m) by which Bullet's surface of the object lies outside its
+/// exact surface: 0.5 mm when it has hull pieces (a cone, a tube, a mesh:
+/// btConvexHullShape's margin is outside its points), else 0 (boxes and
+/// cylinders have their margin inside, spheres and capsules none).
+double ObjectOutsideMargin(const objects::Object& object);
+
 /// Numerical settings of the world.
 struct SceneParams {
   double step = 1e-3;          ///< fixed step (s)

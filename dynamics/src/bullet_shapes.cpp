@@ -6,6 +6,7 @@
 
 #include <BulletCollision/CollisionShapes/btShapeHull.h>
 
+#include "bullet_scene.h"
 #include "graspx/dynamics/decomposition.h"
 
 namespace graspx::dynamics {
@@ -28,12 +29,14 @@ Eigen::Isometry3d Eg(const btTransform& T) {
 
 namespace {
 
+constexpr double kHullMargin = 0.0005;  // m, outside a hull's points
+
 /// The convex hull of `points` (in the child frame) with a 0.5 mm margin.
 std::unique_ptr<btConvexHullShape> HullShape(const std::vector<btVector3>& points) {
   auto hull = std::make_unique<btConvexHullShape>();
   for (const auto& p : points) hull->addPoint(p, false);
   hull->recalcLocalAabb();
-  hull->setMargin(0.0005);  // never Bullet's 4 cm default
+  hull->setMargin(kHullMargin);  // never Bullet's 4 cm default
   return hull;
 }
 
@@ -52,7 +55,7 @@ std::unique_ptr<btConvexShape> ReducedHull(const std::vector<Eigen::Vector3d>& p
   if (reduced.numVertices() == 0)
     for (const auto& p : points_B) hull->addPoint(Bt(p), false);
   hull->recalcLocalAabb();
-  hull->setMargin(0.0005);
+  hull->setMargin(kHullMargin);
   return hull;
 }
 
@@ -105,6 +108,14 @@ std::vector<std::unique_ptr<btConvexShape>> BulletPieces(const geometry::Shape& 
     }
   }
   return pieces;
+}
+
+double ObjectOutsideMargin(const objects::Object& object) {
+  if (object.is_mesh()) return kHullMargin;
+  for (const auto& pr : object.primitives())
+    if (pr.kind == geometry::ShapeKind::kCone || pr.kind == geometry::ShapeKind::kTube)
+      return kHullMargin;
+  return 0.0;
 }
 
 std::vector<PlacedShape> ObjectShapes(const objects::Object& object,

@@ -50,6 +50,7 @@ void CheckOptions(const DynamicOptions& opt) {
         "lift parameters");
   check(opt.solver_iterations >= 1 && opt.solver_iterations <= 1000, "solver_iterations");
   check(opt.cone_edges >= 3 && opt.cone_edges <= 64, "cone_edges");
+  check(opt.judgement_tolerance >= 0 && opt.judgement_tolerance <= 0.01, "judgement_tolerance");
 }
 
 ControllerParams ControllerParamsOf(const DynamicOptions& opt) {
@@ -282,10 +283,11 @@ void Close(Execution& ex, double t_close0) {
   ex.Sense();
 }
 
-/// The hand-object contacts that carry force after settling, in the
-/// object's current frame, and their quality.
-void Judge(const Execution& ex, const Vector3d& p_W_com_start, DynamicOutcome* out) {
-  const Isometry3d X_OW = ex.scene.ObjectPose().inverse();
+/// Bullet's hand-object points that carried force in the last step (the
+/// earlier judgement rule), in the object's current frame.
+std::vector<planner::GraspContact> BulletPointContacts(const Execution& ex,
+                                                       const Isometry3d& X_OW) {
+  std::vector<planner::GraspContact> out;
   for (const ScenePoint& p : ex.contacts) {
     if (p.kind != PairKind::kHandObject || p.distance > kTouch) continue;
     if (p.normal_force * ex.opt.step <= 1e-9) continue;
@@ -296,8 +298,64 @@ void Judge(const Execution& ex, const Vector3d& p_W_com_start, DynamicOutcome* o
     gc.contact.link = ex.hand.link(p.link_a).name;
     gc.link = p.link_a;
     gc.gap = std::max(0.0, p.distance);
-    out->contacts.push_back(gc);
+    out.push_back(gc);
   }
+  return out;
+}
+
+/// GraspIt!'s contact model (judgement.h): the links with a hand-object
+/// point that carried force in the last step, their deepest such point, and
+/// the kinematic contact regions at their settled poses; Bullet's points for
+/// a link that cannot be separated from the object.
+std::vector<planner::GraspContact> RegionRuleContacts(const Execution& ex, const Isometry3d& X_OW) {
+  // Per link its Bullet point nearest to (deepest in) the object.
+  std::vector<LinkInContact> links;
+  std::vector<double> nearest;  // that point's Bullet distance (m, < 0 inside)
+  for (const ScenePoint& p : ex.contacts) {
+    if (p.kind != PairKind::kHandObject || p.distance > kTouch) continue;
+    if (p.normal_force * ex.opt.step <= 1e-9) continue;
+    auto it = std::find_if(links.begin(), links.end(),
+                           [&](const LinkInContact& c) { return c.link == p.link_a; });
+    const std::size_t k = it - links.begin();
+    if (it == links.end()) {
+      links.push_back({p.link_a, Vector3d::UnitZ(), 0.0});
+      nearest.push_back(1e300);
+    }
+    if (p.distance < nearest[k]) {
+      nearest[k] = p.distance;
+      links[k].penetration = std::max(0.0, -p.distance);
+      links[k].n_O = (X_OW.linear() * p.n_W).normalized();
+    }
+  }
+  std::vector<Isometry3d> X_OL(ex.X_WL.size());
+  for (std::size_t l = 0; l < X_OL.size(); ++l) X_OL[l] = X_OW * ex.X_WL[l];
+  const double tol = ex.opt.judgement_tolerance > 0
+                         ? ex.opt.judgement_tolerance
+                         : ex.sim.options().contact_tolerance + ObjectOutsideMargin(ex.object);
+  std::vector<int> unseparated;
+  std::vector<planner::GraspContact> out;
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    // A speculative Bullet contact (its surfaces still apart, yet carrying
+    // force) widens the link's tolerance by that gap.
+    const auto cs =
+        RegionContacts(ex.sim, X_OL, {links[k]}, tol + std::max(0.0, nearest[k]), &unseparated);
+    out.insert(out.end(), cs.begin(), cs.end());
+  }
+  // A link so deep in the object that a 5 mm shift does not separate it
+  // keeps Bullet's points.
+  for (const planner::GraspContact& gc : BulletPointContacts(ex, X_OW))
+    if (std::find(unseparated.begin(), unseparated.end(), gc.link) != unseparated.end())
+      out.push_back(gc);
+  return out;
+}
+
+/// The hand-object contacts after settling (by opt.judgement), in the
+/// object's current frame, and their quality.
+void Judge(const Execution& ex, const Vector3d& p_W_com_start, DynamicOutcome* out) {
+  const Isometry3d X_OW = ex.scene.ObjectPose().inverse();
+  out->contacts = ex.opt.judgement == JudgementContacts::kBulletPoints
+                      ? BulletPointContacts(ex, X_OW)
+                      : RegionRuleContacts(ex, X_OW);
   out->final_grasp_force = ex.control.f2_act;
   out->joints = ex.q;
   out->dofs = ex.s;

@@ -23,6 +23,7 @@
 
 #include "graspx/dynamics/grasp_controller.h"
 #include "graspx/dynamics/grasp_log.h"
+#include "graspx/dynamics/judgement.h"
 #include "graspx/hands/hand_model.h"
 #include "graspx/objects/object.h"
 #include "graspx/planner/grasp_simulator.h"
@@ -73,6 +74,16 @@ struct DynamicOptions {
   double lift_hold = 0.3;      ///< s held at the top before checking
   int solver_iterations = 20;  ///< Bullet sequential-impulse iterations
   int cone_edges = 8;          ///< friction pyramid edges for the quality
+  /// The contacts the judgement evaluates: GraspIt!'s contact model (the
+  /// contact-region vertices of the links in contact, judgement.h; default)
+  /// or Bullet's manifold points that carried force (the earlier rule).
+  JudgementContacts judgement = JudgementContacts::kContactRegions;
+  /// The region rule's tolerance (m) beyond the overlap of Bullet's bodies;
+  /// 0 (default): the kinematic simulator's contact tolerance (GraspIt!'s
+  /// threshold, 0.1 mm) plus the margin by which Bullet's object surface
+  /// lies outside the exact one (0.5 mm for hull pieces: tubes, cones,
+  /// meshes; 0 for boxes, cylinders, spheres, capsules). Else >= 0.
+  double judgement_tolerance = 0.0;
   planner::Metrics metrics = planner::Metrics::kBoth;
 };
 
