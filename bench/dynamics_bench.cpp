@@ -61,9 +61,14 @@ void RunGrasp(benchmark::State& state, const objects::Object& object, double the
   state.counters["force_closure"] = status == static_cast<int>(planner::GraspStatus::kForceClosure);
 }
 
+// The best kinematic force-closure wrap of the rice box on the current
+// models (approach (pi/2, 10 * 2 pi / 17, 0), epsilon 0.383; dynamically
+// force closure, epsilon 0.061): the fingers on one broad face, the thumb
+// on the other. The earlier fixed approach (pi/2, 0, 0), the narrow face,
+// ends no_force_closure on the current models.
 void BM_BarrettWrapRiceBox5s(benchmark::State& state) {
   static const objects::Object box = objects::LoadObject("rice_box");
-  RunGrasp(state, box, M_PI / 2, 0.0, 0.0);
+  RunGrasp(state, box, M_PI / 2, 10 * 2 * M_PI / 17, 0.0);
 }
 BENCHMARK(BM_BarrettWrapRiceBox5s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
