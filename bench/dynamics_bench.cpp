@@ -83,9 +83,8 @@ void BM_RobonautThumbWrapYcbMug5s(benchmark::State& state) {
   static const objects::Object mug =
       objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
   // The best kinematic force-closure thumb wrap of the YCB mug (default
-  // grid, epsilon 0.055; the side approach used before now ends as a
-  // table collision at t = 0).
-  RunGrasp(state, mug, 0.392699081698724, 4.43518962859735, 5.58505360638185, "robonaut",
+  // grid, thumb-wrap preshape of 3032ed4, epsilon 0.077).
+  RunGrasp(state, mug, 0.785398163397448, 0.369599135716446, 0.698131700797732, "robonaut",
            "thumb_wrap");
 }
 BENCHMARK(BM_RobonautThumbWrapYcbMug5s)->Unit(benchmark::kMillisecond)->MinTime(3.0);
