@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -512,9 +513,13 @@ struct ExperienceDb::Impl {
 
   /// The id of the row of `table` whose `columns` hold `values` (created
   /// when missing), memoised in `memo` under `memo_key`.
-  long long KeyId(const char* table, const std::vector<const char*>& columns,
-                  const std::vector<std::string>& values, std::map<std::string, long long>& memo,
-                  const std::string& memo_key) {
+  /// The id of the row of `table` whose key `columns` hold the values that
+  /// `bind` binds to ?1, ?2, ... (in order), inserted when missing; memoised
+  /// under `memo_key` (rows are never changed).
+  template <class Memo>
+  long long InsertOrSelectId(const char* table, const std::vector<const char*>& columns,
+                             const std::function<void(Stmt&)>& bind, Memo& memo,
+                             const typename Memo::key_type& memo_key) {
     const auto it = memo.find(memo_key);
     if (it != memo.end()) return it->second;
     std::string cols, params, where;
@@ -527,15 +532,25 @@ struct ExperienceDb::Impl {
     {
       Stmt ins = Prepare(std::string("INSERT INTO ") + table + " (" + cols + ") VALUES (" + params +
                          ") ON CONFLICT DO NOTHING");
-      for (size_t i = 0; i < values.size(); ++i) ins.Bind(static_cast<int>(i + 1), values[i]);
+      bind(ins);
       ins.Run();
     }
     Stmt sel = Prepare(std::string("SELECT id FROM ") + table + " WHERE " + where);
-    for (size_t i = 0; i < values.size(); ++i) sel.Bind(static_cast<int>(i + 1), values[i]);
+    bind(sel);
     if (!sel.Step()) throw std::runtime_error(std::string("no id in table ") + table);
     const long long id = sel.Int64(0);
     memo.emplace(memo_key, id);
     return id;
+  }
+
+  /// InsertOrSelectId for a key of text columns.
+  long long KeyId(const char* table, const std::vector<const char*>& columns,
+                  const std::vector<std::string>& values, std::map<std::string, long long>& memo,
+                  const std::string& memo_key) {
+    const auto bind = [&values](Stmt& s) {
+      for (size_t i = 0; i < values.size(); ++i) s.Bind(static_cast<int>(i + 1), values[i]);
+    };
+    return InsertOrSelectId(table, columns, bind, memo, memo_key);
   }
 
   /// The variant (approaches, retracts) holding the record's approach
@@ -672,33 +687,19 @@ struct ExperienceDb::Impl {
 
   /// The id of the contact_links row (link, mu), created when missing.
   long long ContactLinkId(const ContactRecord& c, KeyCache& keys) {
-    const auto key = std::make_pair(c.link, c.mu);
-    const auto it = keys.links.find(key);
-    if (it != keys.links.end()) return it->second;
-    for (const char* sql :
-         {"INSERT INTO contact_links (link, mu) VALUES (?1, ?2) ON CONFLICT DO NOTHING",
-          "SELECT id FROM contact_links WHERE link = ?1 AND mu = ?2"}) {
-      Stmt s = Prepare(sql);
-      s.Bind(1, c.link).Bind(2, c.mu);
-      if (s.Step()) return keys.links.emplace(key, s.Int64(0)).first->second;
-    }
-    throw std::runtime_error("no id in table contact_links");
+    const auto bind = [&c](Stmt& s) { s.Bind(1, c.link).Bind(2, c.mu); };
+    return InsertOrSelectId("contact_links", {"link", "mu"}, bind, keys.links,
+                            std::make_pair(c.link, c.mu));
   }
 
   /// The id of the joint_lists row (names, rest), created when missing.
   long long JointListId(const std::string& names, const std::string& rest, KeyCache& keys) {
-    const std::string memo_key = names + '\0' + rest;
-    const auto it = keys.joint_lists.find(memo_key);
-    if (it != keys.joint_lists.end()) return it->second;
-    for (const char* sql :
-         {"INSERT INTO joint_lists (names, rest) VALUES (?1, ?2) ON CONFLICT DO NOTHING",
-          "SELECT id FROM joint_lists WHERE names = ?1 AND rest = ?2"}) {
-      Stmt s = Prepare(sql);
+    const auto bind = [&](Stmt& s) {
       s.Bind(1, names);
       s.BindBlob(2, rest);
-      if (s.Step()) return keys.joint_lists.emplace(memo_key, s.Int64(0)).first->second;
-    }
-    throw std::runtime_error("no id in table joint_lists");
+    };
+    return InsertOrSelectId("joint_lists", {"names", "rest"}, bind, keys.joint_lists,
+                            names + '\0' + rest);
   }
 
   /// A joint_lists row (cached: rows are never changed).
