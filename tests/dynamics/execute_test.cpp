@@ -13,6 +13,7 @@
 #include "graspx/objects/library.h"
 #include "graspx/planner/approach.h"
 #include "graspx/planner/grasp_simulator.h"
+#include "test_objects.h"
 
 namespace graspx::dynamics {
 namespace {
@@ -23,16 +24,7 @@ using namespace graspx::geometry;  // NOLINT: shapes and meshes
 // standing upright (an earlier rice-box model), so that they pin the
 // controller and not the built-in object models, which docs/objects.md may
 // revise (the rice box is 65 x 140 x 200 mm now).
-objects::Object TestBox() {
-  objects::Object::Spec spec;
-  spec.name = "box";
-  spec.model = "primitive";
-  spec.mass = 1.0;
-  spec.material = "cardboard";
-  return objects::Object::FromPrimitives(
-      {Box(0.06, 0.12, 0.19, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.095)))},
-      spec);
-}
+objects::Object TestBox() { return test::StandingCardboardBox("box", 0.06, 0.12, 0.19); }
 
 struct Fixture {
   objects::Object object = TestBox();

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_objects.h"
+
 #include "graspx/hands/library.h"
 #include "graspx/objects/object.h"
 #include "graspx/planner/grasp_simulator.h"
@@ -25,15 +27,7 @@ using Eigen::Vector3d;
 constexpr double kHalf = 0.1;  // the test box: 0.2 m cube standing on the table
 
 objects::Object Cube() {
-  objects::Object::Spec spec;
-  spec.name = "cube";
-  spec.model = "primitive";
-  spec.mass = 1.0;
-  spec.material = "cardboard";
-  return objects::Object::FromPrimitives(
-      {geometry::Box(2 * kHalf, 2 * kHalf, 2 * kHalf,
-                     Isometry3d(Eigen::Translation3d(0, 0, kHalf)))},
-      spec);
+  return test::StandingCardboardBox("cube", 2 * kHalf, 2 * kHalf, 2 * kHalf);
 }
 
 /// The link pose X_OL that puts shape `s` (in L) at X_OS.
