@@ -5,6 +5,9 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE benchmark::benchmark graspx::experience)
+  if(name STREQUAL "quality_bench")
+    target_link_libraries(${name} PRIVATE Qhull::qhull_r)  # the facet structure table
+  endif()
   if(name STREQUAL "fcl_distance_bench")
     target_link_libraries(${name} PRIVATE fcl)  # FCL itself, against graspx's GJK
   endif()
