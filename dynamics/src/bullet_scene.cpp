@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <stdexcept>
 #include <utility>
@@ -81,6 +82,173 @@ struct HandBody {
 
 class GraspWorld;
 
+/// What the pair cull of one scene needs besides the shapes' bounds.
+struct CullRules {
+  /// m: Bullet makes no contact point between surfaces (margins included)
+  /// farther apart than this: the largest contact breaking threshold of the
+  /// scene's manifolds.
+  btScalar slack = 0;
+  const std::vector<std::vector<bool>>* collide = nullptr;  // per hand link pair
+};
+
+/// A conservative bound of one convex shape of the scene (with its margin)
+/// in its frame C: the capsule of radius `radius` (m) around the segment
+/// a_C..b_C (a sphere when they are equal). The table's record stands for
+/// the half-space below its top. Set as the shape's user pointer.
+struct ShapeBound {
+  static constexpr int kTag = 0x67787062;  // btCollisionShape user index 2 of ours
+  const CullRules* rules = nullptr;
+  btVector3 a_C{0, 0, 0}, b_C{0, 0, 0};
+  btScalar radius = 0;
+  int link = -1;  // hand link, -1 for the object and the table
+  bool table = false;
+  btScalar table_top_W = 0;  // z of the table top (m)
+};
+
+/// Squared distance between the segments p0..p1 and q0..q1 (Ericson,
+/// Real-Time Collision Detection, 5.1.9).
+btScalar SegmentDistance2(const btVector3& p0, const btVector3& p1, const btVector3& q0,
+                          const btVector3& q1) {
+  const btVector3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const btScalar a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r);
+  constexpr btScalar kTiny = 1e-12f;
+  btScalar sc = 0, tc = 0;
+  if (a <= kTiny && e <= kTiny) return r.length2();
+  if (a <= kTiny) {
+    tc = btClamped(f / e, btScalar(0), btScalar(1));
+  } else {
+    const btScalar c = d1.dot(r);
+    if (e <= kTiny) {
+      sc = btClamped(-c / a, btScalar(0), btScalar(1));
+    } else {
+      const btScalar b = d1.dot(d2), denom = a * e - b * b;
+      sc = denom > kTiny ? btClamped((b * f - c * e) / denom, btScalar(0), btScalar(1)) : 0;
+      tc = (b * sc + f) / e;
+      if (tc < 0) {
+        tc = 0;
+        sc = btClamped(-c / a, btScalar(0), btScalar(1));
+      } else if (tc > 1) {
+        tc = 1;
+        sc = btClamped((b - c) / a, btScalar(0), btScalar(1));
+      }
+    }
+  }
+  return (p0 + d1 * sc - (q0 + d2 * tc)).length2();
+}
+
+const ShapeBound* BoundOf(const btCollisionObjectWrapper* w) {
+  const btCollisionShape* shape = w->getCollisionShape();
+  if (shape->getUserIndex2() != ShapeBound::kTag) return nullptr;
+  return static_cast<const ShapeBound*>(shape->getUserPointer());
+}
+
+/// Whether the pair of convex shapes can make no contact point now: hand
+/// links that do not collide with each other (the self-collision rule:
+/// their points would be removed before the solver), or bounds farther
+/// apart than the contact distance (for the table: the shape's lowest
+/// point, by its support mapping, above the top by more than that).
+bool CannotTouch(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1) {
+  const ShapeBound* a = BoundOf(w0);
+  const ShapeBound* b = BoundOf(w1);
+  if (a == nullptr || b == nullptr || a->rules != b->rules) return false;
+  if (a->table != b->table) {
+    const btCollisionObjectWrapper* w = a->table ? w1 : w0;
+    const btTransform& X_WC = w->getWorldTransform();
+    const btVector3 down_C = X_WC.getBasis().transpose() * btVector3(0, 0, -1);
+    const auto* shape = static_cast<const btConvexShape*>(w->getCollisionShape());
+    const btVector3 low_W = X_WC * shape->localGetSupportingVertex(down_C);
+    return low_W.z() - (a->table ? a : b)->table_top_W > a->rules->slack;
+  }
+  if (a->table) return false;
+  if (a->link >= 0 && b->link >= 0 && !(*a->rules->collide)[a->link][b->link]) return true;
+  const btTransform& X_WA = w0->getWorldTransform();
+  const btTransform& X_WB = w1->getWorldTransform();
+  const btScalar reach = a->radius + b->radius + a->rules->slack;
+  return SegmentDistance2(X_WA * a->a_C, X_WA * a->b_C, X_WB * b->a_C, X_WB * b->b_C) >
+         reach * reach;
+}
+
+/// Bullet's own algorithm for a pair of convex shapes behind a cull: while
+/// the pair CannotTouch, the narrow phase (GJK, EPA, box-box) is skipped and
+/// only what it would then do is done, the refresh of the pair's manifold
+/// points. The manifold is created by the first call, as without the cull,
+/// so that Bullet's manifolds and the solver's rows keep their order: the
+/// results are the same, bit for bit.
+class CulledAlgorithm : public btCollisionAlgorithm {
+ public:
+  CulledAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, btCollisionAlgorithm* inner)
+      : btCollisionAlgorithm(ci), inner_(inner) {}
+  ~CulledAlgorithm() override {
+    inner_->~btCollisionAlgorithm();
+    m_dispatcher->freeCollisionAlgorithm(inner_);
+  }
+  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                        const btDispatcherInfo& info, btManifoldResult* result) override {
+    if (!primed_ || !CannotTouch(w0, w1)) {
+      inner_->processCollision(w0, w1, info, result);
+      primed_ = true;
+      return;
+    }
+    manifolds_.resize(0);
+    inner_->getAllContactManifolds(manifolds_);
+    for (int i = 0; i < manifolds_.size(); ++i) {
+      result->setPersistentManifold(manifolds_[i]);
+      result->refreshContactPoints();
+    }
+  }
+  btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1,
+                                 const btDispatcherInfo& info, btManifoldResult* result) override {
+    return inner_->calculateTimeOfImpact(b0, b1, info, result);
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    inner_->getAllContactManifolds(manifolds);
+  }
+
+ private:
+  btCollisionAlgorithm* inner_;
+  bool primed_ = false;
+  btManifoldArray manifolds_;
+};
+
+/// Creates Bullet's algorithm of a shape-type pair behind a CulledAlgorithm.
+struct CulledCreateFunc : btCollisionAlgorithmCreateFunc {
+  explicit CulledCreateFunc(btCollisionAlgorithmCreateFunc* inner) : inner(inner) {}
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                 const btCollisionObjectWrapper* w0,
+                                                 const btCollisionObjectWrapper* w1) override {
+    btCollisionAlgorithm* algorithm = inner->CreateCollisionAlgorithm(ci, w0, w1);
+    void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(CulledAlgorithm));
+    return new (mem) CulledAlgorithm(ci, algorithm);
+  }
+  btCollisionAlgorithmCreateFunc* inner;
+};
+
+/// The bound of a convex shape in its frame C: the segment a_C..b_C of a
+/// capsule (btCapsuleShape*), the points of a hull (btConvexHullShape)
+/// about their box centre, else the sphere around the shape's box (margins
+/// included).
+void BoundShape(const btCollisionShape* shape, ShapeBound* c) {
+  if (shape->getShapeType() == CAPSULE_SHAPE_PROXYTYPE) {
+    const auto* cap = static_cast<const btCapsuleShape*>(shape);
+    btVector3 half(0, 0, 0);
+    half[cap->getUpAxis()] = cap->getHalfHeight();
+    c->a_C = -half;
+    c->b_C = half;
+    c->radius = cap->getRadius();
+    return;
+  }
+  btVector3 lo, hi;
+  shape->getAabb(btTransform::getIdentity(), lo, hi);
+  c->a_C = c->b_C = 0.5 * (lo + hi);
+  c->radius = 0.5 * (hi - lo).length();
+  if (shape->getShapeType() != CONVEX_HULL_SHAPE_PROXYTYPE) return;
+  const auto* hull = static_cast<const btConvexHullShape*>(shape);
+  btScalar r2 = 0;
+  for (int i = 0; i < hull->getNumPoints(); ++i)
+    r2 = std::max(r2, (hull->getUnscaledPoints()[i] - c->a_C).length2());
+  c->radius = std::sqrt(r2) + hull->getMargin();
+}
+
 }  // namespace
 
 struct BulletScene::Impl {
@@ -111,6 +279,9 @@ struct BulletScene::Impl {
   std::vector<std::vector<double>> mu_pad_object;
   std::vector<std::vector<double>> mu_links;
   std::vector<std::vector<bool>> collide;  // per link pair
+  CullRules cull;
+  std::deque<ShapeBound> bounds;  // user pointers of the compound children and the table
+  std::vector<std::unique_ptr<CulledCreateFunc>> culled_create;
 
   Impl(const objects::Object& o, const hands::HandModel& h, const SceneParams& p)
       : object(o), hand(h), params(p) {}
@@ -129,6 +300,12 @@ struct BulletScene::Impl {
   void ExcludePairsPenetratingAtStart(double depth);
   /// Hand body pairs without any colliding link pair never meet.
   void IgnoreNonCollidingBodies();
+  /// Bounds of every compound child of `body` for the pair cull; `links`:
+  /// the child's hand link, empty for the object.
+  void BoundChildren(btRigidBody* body, const std::vector<int>& links);
+  void BoundTable();
+  /// Puts Bullet's algorithms of the convex shape pairs behind the cull.
+  void InstallCull();
 
   int LinkOf(const btCollisionObject* c, int child) const {
     const int b = c->getUserIndex();
@@ -368,6 +545,54 @@ void BulletScene::Impl::IgnoreNonCollidingBodies() {
   }
 }
 
+void BulletScene::Impl::BoundChildren(btRigidBody* body, const std::vector<int>& links) {
+  auto* compound = static_cast<btCompoundShape*>(body->getCollisionShape());
+  for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+    ShapeBound& c = bounds.emplace_back();
+    c.rules = &cull;
+    c.link = links.empty() ? -1 : links[i];
+    btCollisionShape* child = compound->getChildShape(i);
+    BoundShape(child, &c);
+    child->setUserPointer(&c);
+    child->setUserIndex2(ShapeBound::kTag);
+  }
+  if (dispatcher->getDispatcherFlags() &
+      btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD) {
+    cull.slack =
+        std::max(cull.slack, compound->getContactBreakingThreshold(gContactBreakingThreshold));
+  } else {
+    cull.slack = gContactBreakingThreshold;
+  }
+}
+
+void BulletScene::Impl::BoundTable() {
+  ShapeBound& c = bounds.emplace_back();
+  c.rules = &cull;
+  c.table = true;
+  btVector3 lo, hi;
+  table->getCollisionShape()->getAabb(table->getWorldTransform(), lo, hi);
+  c.table_top_W = hi.z();
+  table->getCollisionShape()->setUserPointer(&c);
+  table->getCollisionShape()->setUserIndex2(ShapeBound::kTag);
+}
+
+void BulletScene::Impl::InstallCull() {
+  cull.collide = &collide;
+  BoundTable();
+  BoundChildren(obj, {});
+  for (const HandBody& hb : bodies) BoundChildren(hb.rb, hb.child_links);
+  cull.slack *= 1.01f;  // rounding (single precision)
+  const int kinds[] = {BOX_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, CAPSULE_SHAPE_PROXYTYPE,
+                       SPHERE_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE};
+  for (int k0 : kinds) {
+    for (int k1 : kinds) {
+      culled_create.push_back(
+          std::make_unique<CulledCreateFunc>(config->getCollisionAlgorithmCreateFunc(k0, k1)));
+      dispatcher->registerCollisionCreateFunc(k0, k1, culled_create.back().get());
+    }
+  }
+}
+
 void BulletScene::Impl::FixupContacts() {
   const int nm = dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
@@ -408,7 +633,13 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   Impl& s = *impl_;
   s.moving = MovingPartsOf(hand, grasp, params.drive_all_dofs);
   s.X_WH = X_WH;
-  s.config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Pools of 512 manifolds and algorithms instead of Bullet's 4096 each:
+  // touching the 4 MB of the default pools (page faults) cost about 3 % of
+  // a 5 s Barrett execution; beyond the pools Bullet allocates from the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 512;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+  s.config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   s.dispatcher = std::make_unique<btCollisionDispatcher>(s.config.get());
   s.broadphase = std::make_unique<btDbvtBroadphase>();
   s.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
@@ -421,6 +652,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   s.BuildObject();
   s.BuildHand(grasp);
   s.BuildHinges();
+  if (params.cull_pairs) s.InstallCull();
   if (!params.self_pairs.empty()) s.ExcludePairsPenetratingAtStart(1e-4);
   s.IgnoreNonCollidingBodies();
 }

@@ -62,6 +62,10 @@ struct SceneParams {
   /// DOFs that do not close are moving joints held at the preshape
   /// (MovingPartsOf's drive_all); false: welded.
   bool drive_all_dofs = true;
+  /// Bullet's narrow phase skips the convex shape pairs that cannot make a
+  /// contact point (hand links outside self_pairs; bounds farther apart than
+  /// the contact distance). The same results, bit for bit, faster.
+  bool cull_pairs = true;
 };
 
 /// The bodies a contact point is between.

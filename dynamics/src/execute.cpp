@@ -78,6 +78,7 @@ SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptio
   p.solver_iterations = opt.solver_iterations;
   if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
   p.drive_all_dofs = opt.drive_all_dofs;
+  p.cull_pairs = opt.cull_pairs;
   return p;
 }
 

@@ -240,6 +240,52 @@ TEST(ExecuteGrasp, Deterministic) {
   EXPECT_TRUE(a.X_OH.isApprox(b.X_OH, 0.0));
 }
 
+// The pair cull (DynamicOptions::cull_pairs) skips only narrow-phase tests
+// that make no contact point, and keeps Bullet's manifolds in their order:
+// the execution is the same, bit for bit, as with every pair tested. Cases:
+// the Barrett wrap of the test box (hand links outside the self-collision
+// pairs penetrate each other, Bullet's boxes and cylinders) and the
+// Robonaut thumb wrap of the concave YCB mug (capsules against the hull
+// pieces of its decomposition, most of them far apart).
+TEST(ExecuteGrasp, CullingThePairsChangesNothing) {
+  struct Case {
+    objects::Object object;
+    std::string hand, grasp;
+    double theta, phi, psi;
+  };
+  const Case cases[] = {
+      {TestBox(), "barrett", "wrap", M_PI / 2, kWrapPhi, 0.0},
+      {objects::LoadObject((test::YcbDir() / "mug/025_mug_google_16k_textured.obj").string()),
+       "robonaut", "thumb_wrap", M_PI / 4, 0.369599135716446, 0.698131700797732},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.hand + " " + c.grasp);
+    const auto& hand = hands::BuiltinHand(c.hand);
+    const planner::GraspSimulator sim(c.object, hand);
+    const auto& g = hand.FindGraspType(c.grasp);
+    planner::Approach a;
+    a.theta = c.theta;
+    a.phi = c.phi;
+    a.psi = c.psi;
+    DynamicOptions culled;
+    culled.close_time = 1.0;
+    DynamicOptions all = culled;
+    all.cull_pairs = false;
+    const DynamicOutcome x = ExecuteGrasp(sim, g, sim.PregraspPose(g, a), 0.0, culled);
+    const DynamicOutcome y = ExecuteGrasp(sim, g, sim.PregraspPose(g, a), 0.0, all);
+    EXPECT_NE(x.status, planner::GraspStatus::kNoContact);
+    EXPECT_EQ(x.status, y.status);
+    EXPECT_EQ(x.steps, y.steps);
+    EXPECT_EQ(x.joints, y.joints);
+    EXPECT_EQ(x.final_grasp_force, y.final_grasp_force);
+    EXPECT_EQ(x.epsilon_l1, y.epsilon_l1);
+    EXPECT_EQ(x.object_displacement, y.object_displacement);
+    EXPECT_EQ(x.max_penetration, y.max_penetration);
+    EXPECT_EQ(x.contacts.size(), y.contacts.size());
+    EXPECT_TRUE(x.X_OH.isApprox(y.X_OH, 0.0));
+  }
+}
+
 TEST(ExecuteGrasp, ThreadSafeAndDeterministicAcrossThreads) {
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;

@@ -73,7 +73,12 @@ struct DynamicOptions {
   double lift_speed = 0.1;     ///< m/s
   double lift_hold = 0.3;      ///< s held at the top before checking
   int solver_iterations = 20;  ///< Bullet sequential-impulse iterations
-  int cone_edges = 8;          ///< friction pyramid edges for the quality
+  /// Bullet's narrow phase (GJK, EPA) skips the shape pairs that cannot
+  /// make a contact point: hand links that do not collide with each other,
+  /// shapes whose bounds are farther apart than the contact distance. The
+  /// same results bit for bit (false: the reference, for tests), faster.
+  bool cull_pairs = true;
+  int cone_edges = 8;  ///< friction pyramid edges for the quality
   /// The contacts the judgement evaluates: GraspIt!'s contact model (the
   /// contact-region vertices of the links in contact, judgement.h; default)
   /// or Bullet's manifold points that carried force (the earlier rule).
