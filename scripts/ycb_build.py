@@ -4,7 +4,7 @@ experience databases.
 
     /usr/bin/python3 scripts/ycb_build.py run [--graspx build/cli/graspx]
         [--db /tmp/ycb.db] [--threads 2] [--grid AxBxC[xD]] [--objects mug,orange]
-    /usr/bin/python3 scripts/ycb_build.py compare A.db B.db [--tolerance 0]
+    /usr/bin/python3 scripts/ycb_build.py compare A.db B.db [--tolerance 0] [--summary]
 
 `run` builds bench/ycb_manifest.csv (the eight YCB meshes of data/ycb x both
 hands x every grasp type: 308,448 approaches on the default grids, volume_l1
@@ -19,7 +19,10 @@ folders) make a smaller reference subset from the same manifest.
 status, force_closure, epsilon_l1, volume_l1, final pose, joint values and
 contacts (link, point, normal, mu, in order). Reals must be bitwise equal,
 or within --tolerance (absolute) when it is given. Exit status 0 when they
-agree, 1 otherwise (the first differences are printed).
+agree, 1 otherwise (the first differences are printed). `--summary` adds how
+far apart they are: the rows whose status or force closure changed (listed),
+and the largest differences of epsilon_l1, volume_l1, the final hand
+position (m) and the joint values (rad).
 """
 import argparse
 import json
@@ -127,6 +130,29 @@ def values_equal(a, b, tolerance):
     return len(a) == len(b)
 
 
+def summary(ra, rb):
+    """How far apart the outcomes of the grasps in both databases are."""
+    changed = []
+    worst = {"epsilon_l1": 0.0, "volume_l1": 0.0, "hand position (m)": 0.0, "joint (rad)": 0.0}
+    for key in sorted(set(ra) & set(rb)):
+        oa, ob = ra[key][1], rb[key][1]
+        if oa[0] != ob[0] or oa[1] != ob[1]:
+            changed.append(f"{key}: {oa[0]} (fc {oa[1]}, eps {oa[2]}) -> {ob[0]} (fc {ob[1]}, eps {ob[2]})")
+        for name, i in (("epsilon_l1", 2), ("volume_l1", 3)):
+            if oa[i] is not None and ob[i] is not None:
+                worst[name] = max(worst[name], abs(oa[i] - ob[i]))
+        worst["hand position (m)"] = max(worst["hand position (m)"], math.dist(oa[4:7], ob[4:7]))
+        ja, jb = oa[11], ob[11]
+        if ja and jb and len(ja) == len(jb) and len(ja) % 8 == 0:
+            va = struct.unpack(f"<{len(ja) // 8}d", ja)
+            vb = struct.unpack(f"<{len(jb) // 8}d", jb)
+            worst["joint (rad)"] = max([worst["joint (rad)"]] + [abs(x - y) for x, y in zip(va, vb)])
+    print(f"status or force closure changed: {len(changed)} rows")
+    for c in changed:
+        print("  " + c)
+    print("largest differences: " + ", ".join(f"{k} {v:.3g}" for k, v in worst.items()))
+
+
 def compare(args):
     ca, cb = sqlite3.connect(args.a), sqlite3.connect(args.b)
     ra, rb = outcomes(ca), outcomes(cb)
@@ -148,6 +174,8 @@ def compare(args):
           f"{len(problems)} differences (tolerance {args.tolerance})")
     for p in problems[:20]:
         print("  " + p)
+    if args.summary:
+        summary(ra, rb)
     return 1 if problems else 0
 
 
@@ -164,6 +192,8 @@ def main():
     c.add_argument("a")
     c.add_argument("b")
     c.add_argument("--tolerance", type=float, default=0.0)
+    c.add_argument("--summary", action="store_true",
+                   help="also list status/force-closure changes and the largest differences")
     args = ap.parse_args()
     if args.command == "run":
         args.db = os.path.abspath(args.db)
