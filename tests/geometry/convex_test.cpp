@@ -2,6 +2,7 @@
 // against closed forms and brute-force references.
 #include "graspx/geometry/convex.h"
 #include "graspx/geometry/mesh_tree.h"
+#include "graspx/geometry/shape.h"
 
 #include <gtest/gtest.h>
 
@@ -166,6 +167,48 @@ TEST(MeshTree, MatchesBruteForceOverTriangles) {
         EXPECT_GE(slack.lower_bound, 0.75 * brute - 1e-9) << shape.kind;
       }
       EXPECT_EQ(tree.TrianglesWithin({&shape, X}, 0.005), within) << shape.kind;
+    }
+  }
+}
+
+TEST(MeshTree, MatchesBruteForceNearACurvedSurface) {
+  // Shapes 0.02-5 mm outside a triangulated sphere, where the oriented node
+  // boxes and the early-exit GJKs decide most: the exact query against every
+  // triangle, the slack query's ratio.
+  const TriangleMesh sphere = Triangulate(Sphere(0.05), 64);
+  const MeshTree tree(sphere.vertices, sphere.triangles);
+  std::vector<Convex> tris;
+  for (const auto& f : sphere.triangles) {
+    tris.push_back(
+        Convex::Triangle(sphere.vertices[f(0)], sphere.vertices[f(1)], sphere.vertices[f(2)]));
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Convex shapes[] = {Convex::Capsule(0.01, 0.04), Convex::Box(Vector3d(0.05, 0.02, 0.01)),
+                           Convex::Sphere(0.012), Convex::Cylinder(0.02, 0.03)};
+  for (const Convex& shape : shapes) {
+    for (const double gap : {2e-5, 1e-4, 5e-4, 2e-3, 5e-3}) {
+      for (int k = 0; k < 6; ++k) {
+        Isometry3d X = RandomPose(rng, 0.0);
+        const Vector3d u = Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+        // The shape's lowest point along u lies gap beyond the sphere's tangent plane.
+        const Vector3d low =
+            X.linear() * shape.CoreSupport(-(X.linear().transpose() * u)) - shape.margin * u;
+        X.translation() = (0.05 + gap - u.dot(low)) * u;
+        double brute = 1e9;
+        for (const Convex& tri : tris) {
+          brute =
+              std::min(brute, ConvexDistance({&shape, X}, {&tri, Isometry3d::Identity()}).distance);
+        }
+        const Distance d = tree.Query({&shape, X});
+        EXPECT_NEAR(d.distance, brute, 1e-12) << shape.kind << " gap " << gap;
+        EXPECT_LE(d.lower_bound, brute + 1e-12) << shape.kind << " gap " << gap;
+        EXPECT_GE(d.lower_bound, brute - 1e-9) << shape.kind << " gap " << gap;
+        const Distance slack = tree.Query({&shape, X}, 1e300, 0.25);
+        EXPECT_LE(slack.lower_bound, brute + 1e-12) << shape.kind << " gap " << gap;
+        EXPECT_GE(slack.lower_bound, 0.75 * brute - 1e-9) << shape.kind << " gap " << gap;
+        EXPECT_GE(slack.distance, brute - 1e-12) << shape.kind << " gap " << gap;
+      }
     }
   }
 }
