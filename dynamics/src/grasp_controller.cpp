@@ -36,6 +36,10 @@ std::vector<ControlledFinger> ControlledFingers(const hands::HandModel& hand,
     }
   }
   if (fingers.size() < 2) return fingers;
+  if (!grasp.thumb.empty()) {
+    for (ControlledFinger& f : fingers) f.thumb = f.name == grasp.thumb;
+    return fingers;
+  }
   const auto X_HL = hands::ForwardKinematics(hand, hands::JointPositions(hand, grasp.preshape));
   auto normal = [&](const ControlledFinger& f) -> Eigen::Vector3d {
     return (X_HL[f.link] * hand.link(f.link).sensors[f.sensor].X_LS).linear().col(2);
@@ -54,6 +58,30 @@ std::vector<ControlledFinger> ControlledFingers(const hands::HandModel& hand,
   }
   if (best_dot < 0) fingers[best].thumb = true;
   return fingers;
+}
+
+bool FingersAlike(const hands::HandModel& hand, const hands::GraspType& grasp,
+                  const std::vector<ControlledFinger>& fingers) {
+  if (fingers.empty()) return true;
+  const auto X_HL = hands::ForwardKinematics(hand, hands::JointPositions(hand, grasp.preshape));
+  // Distance (m) from the finger's most proximal closing joint to its pad centre.
+  auto reach = [&](const ControlledFinger& f) {
+    const int base_link = f.links.empty() ? f.link : f.links.back();
+    const int j = hand.link(base_link).parent_joint;
+    const Eigen::Vector3d p_HJ =
+        j < 0
+            ? Eigen::Vector3d::Zero()
+            : Eigen::Vector3d((X_HL[hand.joint(j).parent_link] * hand.joint(j).X_PJ).translation());
+    const Eigen::Vector3d p_HS =
+        (X_HL[f.link] * hand.link(f.link).sensors[f.sensor].X_LS).translation();
+    return (p_HS - p_HJ).norm();
+  };
+  const double r0 = reach(fingers[0]);
+  for (const ControlledFinger& f : fingers)
+    if (f.dofs.size() != fingers[0].dofs.size() || f.links.size() != fingers[0].links.size() ||
+        std::abs(reach(f) - r0) > 1e-3)
+      return false;
+  return true;
 }
 
 Eigen::VectorXd ControllerOutput::TotalTorques(const Eigen::VectorXd& dof_rates) const {
@@ -98,6 +126,7 @@ GraspController::GraspController(const hands::HandModel& hand, const hands::Gras
   for (int i = 0; i < static_cast<int>(fingers_.size()); ++i)
     (fingers_[i].thumb ? thumbs_ : others_).push_back(i);
   state_.assign(fingers_.size(), FingerState{});
+  ramp_references_ = p.law != ControlLaw::kGraspx || FingersAlike(hand, grasp, fingers_);
 }
 
 double GraspController::Closure(int finger, const Eigen::VectorXd& s) const {
@@ -201,14 +230,17 @@ Eigen::VectorXd GraspController::FingerForces(const ControllerInput& in, double 
   // References ramp from their values at the first contact (seed Fig. 12).
   const double r = std::min(1.0, (in.t - grasp_start_) / p.ramp_time);
   out->f2_des = f_start_ + (p.desired_force - f_start_) * r;
-  const double x3_des = x3_start_ * (1 - r);
+  // The seed's centring and stability references ramp to 0 (equal closure);
+  // for fingers that are not alike they stay where the grasp started.
+  const double r_ref = ramp_references_ ? r : 0.0;
+  const double x3_des = x3_start_ * (1 - r_ref);
   const double f2 = ForceCommand(out->f2_des - out->f2_act, out->f2_des, dt);
   const double f3 = thumbs_.empty() ? 0.0 : 5 * p.kp * (x3_des - out->x3);
   // F = T^T f; stability keeps every other finger at the others' mean
   // closure (for two: exactly the seed's +-f4 = kp (x4_des - x4)).
   for (int i : thumbs_) F(i) = (f2 - f3) / thumbs_.size();
   for (int i : others_) {
-    const double rel_des = state_[i].rel_start * (1 - r);
+    const double rel_des = state_[i].rel_start * (1 - r_ref);
     const double rel = q_ot - Closure(i, in.dofs);
     F(i) = (thumbs_.empty() ? f2 / n_other : (f2 + f3) / n_other) +
            (n_other >= 2 ? 2 * p.kp * (rel - rel_des) : 0.0);

@@ -11,7 +11,7 @@
 //
 // Usage: graspx_dynamic_agreement OBJECT MODEL HAND GRASP [--top N]
 //          [--threads T] [--approaches] [--tolerance M]
-//          [--trace K]
+//          [--trace K] [--no-thumb] [--link-force] [--drive-all] [--kp K] [--ramp S] [--force N]
 // Output: one line per best grasp, then a summary line. Deterministic for
 // any thread count.
 #include <algorithm>
@@ -106,12 +106,13 @@ int main(int argc, char** argv) {
   if (argc < 5) {
     std::fprintf(stderr,
                  "usage: %s OBJECT MODEL HAND GRASP [--top N] [--threads T] [--approaches] "
-                 "[--tolerance M]\n",
+                 "[--tolerance M] [--no-thumb] [--link-force] [--drive-all] [--kp K] [--ramp S] "
+                 "[--force N]\n",
                  argv[0]);
     return 2;
   }
   int top = 10, threads = 2, trace = 0;
-  bool approaches = false;
+  bool approaches = false, no_thumb = false;
   dynamics::DynamicOptions base;  // the options of every closing run
   double tolerance = 0.0;
   for (int i = 5; i < argc; ++i) {
@@ -122,6 +123,18 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     } else if (a == "--trace" && i + 1 < argc) {
       trace = std::atoi(argv[++i]);
+    } else if (a == "--link-force") {
+      base.link_force = true;
+    } else if (a == "--drive-all") {
+      base.drive_all_dofs = true;
+    } else if (a == "--no-thumb") {
+      no_thumb = true;
+    } else if (a == "--kp" && i + 1 < argc) {
+      base.kp = std::atof(argv[++i]);
+    } else if (a == "--ramp" && i + 1 < argc) {
+      base.ramp_time = std::atof(argv[++i]);
+    } else if (a == "--force" && i + 1 < argc) {
+      base.desired_force = std::atof(argv[++i]);
     } else if (a == "--approaches") {
       approaches = true;
     } else if (a == "--tolerance" && i + 1 < argc) {
@@ -133,7 +146,8 @@ int main(int argc, char** argv) {
   }
   const objects::Object object = objects::LoadObject(argv[1], argv[2]);
   const hands::HandModel& hand = hands::BuiltinHand(argv[3]);
-  const hands::GraspType& grasp = hand.FindGraspType(argv[4]);
+  hands::GraspType grasp = hand.FindGraspType(argv[4]);
+  if (no_thumb) grasp.thumb.clear();
   const planner::GraspSimulator sim(object, hand);
   const std::vector<planner::Approach> grid = planner::ApproachGrid::Default(false).All();
   std::vector<planner::GraspOutcome> kin(grid.size());

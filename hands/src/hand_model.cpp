@@ -136,6 +136,12 @@ HandModel::HandModel(Data data) : data_(std::move(data)) {
           << "/" << g.closing_speed.size() << " values, the hand has " << nd << " DOFs";
       Fail(hand, msg.str());
     }
+    bool thumb_found = g.thumb.empty();
+    for (const Link& link : data_.links)
+      for (const TactileSensor& pad : link.sensors)
+        thumb_found = thumb_found || pad.name == g.thumb;
+    if (!thumb_found)
+      Fail(hand, "grasp type '" + g.name + "': thumb '" + g.thumb + "' is not a tactile sensor");
     for (int d = 0; d < nd; ++d) {
       const Dof& dof = data_.dofs[d];
       if (!(g.preshape[d] >= dof.lower - 1e-12 && g.preshape[d] <= dof.upper + 1e-12))

@@ -474,6 +474,7 @@ GraspType ParseGraspType(const JsonField& jg, const std::vector<Dof>& dofs) {
     kind.Fail("'" + kind.String() + "' is not 'power' or 'precision'");
   }
   g.description = jg.StringOr("description", "");
+  g.thumb = jg.StringOr("thumb", "");
   const JsonField preshape = jg.Get("preshape");
   const JsonField speed = jg.Get("closing_speed");
   g.preshape = DofVector(preshape, dofs);

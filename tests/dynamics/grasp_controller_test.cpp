@@ -271,5 +271,49 @@ TEST(GraspController, BadParametersAndInputsThrow) {
   EXPECT_THROW(ParseControlLaw("pid"), std::invalid_argument);
 }
 
+// Equal closure centres the object only for fingers that are alike: the
+// Barrett's three identical fingers, not the Robonaut's thumb and fingers.
+TEST(FingersAlike, BarrettYesRobonautNo) {
+  for (const char* g : {"wrap", "two_finger_thumb", "precision_disc"}) {
+    const auto& hand = hands::BuiltinHand("barrett");
+    const auto& grasp = hand.FindGraspType(g);
+    EXPECT_TRUE(FingersAlike(hand, grasp, ControlledFingers(hand, grasp))) << g;
+  }
+  for (const char* g : {"thumb_wrap", "wrap", "four_finger_thumb"}) {
+    const auto& hand = hands::BuiltinHand("robonaut");
+    const auto& grasp = hand.FindGraspType(g);
+    EXPECT_FALSE(FingersAlike(hand, grasp, ControlledFingers(hand, grasp))) << g;
+  }
+}
+
+// The thumb of every built-in grasp type: declared (GraspType::thumb) for
+// the Robonaut wrap types, whose open fingers point along the approach so
+// that no pad normal opposes the others at the preshape; derived from the
+// preshape normals elsewhere; none for the platform (the thumb does not close).
+TEST(ControlledFingers, EveryBuiltinGraspTypeHasItsThumb) {
+  struct Case {
+    const char* hand;
+    const char* grasp;
+    const char* thumb;  // "" = none
+  };
+  const Case cases[] = {
+      {"barrett", "wrap", "f3_pad"},
+      {"barrett", "two_finger_thumb", "f3_pad"},
+      {"barrett", "precision_disc", "f1_pad"},
+      {"robonaut", "thumb_wrap", "thumb_pad"},
+      {"robonaut", "wrap", "thumb_pad"},
+      {"robonaut", "platform", ""},
+      {"robonaut", "four_finger_thumb", "thumb_pad"},
+      {"robonaut", "precision_disc", "thumb_pad"},
+  };
+  for (const Case& c : cases) {
+    const auto& hand = hands::BuiltinHand(c.hand);
+    std::string thumbs;
+    for (const ControlledFinger& f : ControlledFingers(hand, hand.FindGraspType(c.grasp)))
+      if (f.thumb) thumbs += f.name;
+    EXPECT_EQ(thumbs, c.thumb) << c.hand << " " << c.grasp;
+  }
+}
+
 }  // namespace
 }  // namespace graspx::dynamics

@@ -318,6 +318,14 @@ TEST(HandModel, ConstructorValidates) {
   data.grasp_types[0].closing_speed[1] = -1.0;
   EXPECT_THROW(HandModel{data}, std::invalid_argument);
   data = BuiltinHand("barrett").data();
+  data.grasp_types[0].thumb = "f4_pad";  // not a tactile sensor of the hand
+  EXPECT_THROW(HandModel{data}, std::invalid_argument);
+  data = BuiltinHand("barrett").data();
+  data.grasp_types[0].thumb = "f3_pad";
+  EXPECT_NO_THROW(HandModel{data});
+  EXPECT_EQ(BuiltinHand("robonaut").FindGraspType("thumb_wrap").thumb, "thumb_pad");
+  EXPECT_EQ(BuiltinHand("barrett").FindGraspType("wrap").thumb, "");
+  data = BuiltinHand("barrett").data();
   EXPECT_NO_THROW(HandModel{data});
   EXPECT_INPUT_ERROR(BuiltinHand("barrett").FindLink("thumb"), "thumb", "palm");
   EXPECT_INPUT_ERROR(BuiltinHand("barrett").FindJoint("j99"), "j99");

@@ -42,11 +42,20 @@ struct ControlledFinger {
 
 /// The fingers of a grasp type: every pad on a link moved by at least one
 /// DOF whose closing speed is positive, in link then sensor order. The thumb
-/// is the finger whose pad normal at the preshape (in H) points most against
-/// the mean of the other pads' normals, if that dot product is negative (for
-/// the Barrett wrap: F3).
+/// is the grasp type's declared one (GraspType::thumb: the Robonaut wrap
+/// types) if it is among them; without a declaration, the finger whose pad
+/// normal at the preshape (in H) points most against the mean of the other
+/// pads' normals, if that dot product is negative (for the Barrett wrap: F3).
 std::vector<ControlledFinger> ControlledFingers(const hands::HandModel& hand,
                                                 const hands::GraspType& grasp);
+
+/// Whether the fingers are alike, so that equal closure means a centred
+/// object (the seed's Barrett): the same number of closing DOFs and links,
+/// and, at the preshape, the same distance from the most proximal closing
+/// joint to the pad centre (within 1 mm). The Robonaut's thumb and fingers
+/// are not.
+bool FingersAlike(const hands::HandModel& hand, const hands::GraspType& grasp,
+                  const std::vector<ControlledFinger>& fingers);
 
 /// The control law.
 enum class ControlLaw {
@@ -186,6 +195,9 @@ class GraspController {
   double grasp_start_ = -1.0;  // first contact of any finger (s)
   double f_start_ = 0.0;       // f2_act at grasp_start_
   double x3_start_ = 0.0;
+  /// The x3 and stability references ramp to 0 (the seed; graspx law: only
+  /// for fingers that are alike, FingersAlike) or stay at their start values.
+  bool ramp_references_ = true;
   double force_integral_ = 0.0;
 };
 

@@ -133,6 +133,12 @@ struct GraspType {
   /// DOF closing speeds (rad/s), one per DOF, >= 0; 0 = the DOF does not
   /// move during closing. Closing moves each DOF towards its upper limit.
   Eigen::VectorXd closing_speed;
+  /// The tactile sensor (pad) of the finger that opposes the others in the
+  /// grasp controller (dynamics::ControlledFingers; the seed's Barrett F3),
+  /// or empty: derived from the pad normals at the preshape. Declared where
+  /// the preshape cannot tell, e.g. the Robonaut thumb wrap, whose open
+  /// fingers point along the approach, at right angles to the thumb's pad.
+  std::string thumb;
   std::string description;
 };
 
