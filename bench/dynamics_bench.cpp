@@ -83,7 +83,12 @@ void BM_RobonautThumbWrapYcbMug5s(benchmark::State& state) {
   static const objects::Object mug =
       objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
   // The best kinematic force-closure thumb wrap of the YCB mug (default
-  // grid, thumb-wrap preshape of 3032ed4, epsilon 0.077).
+  // grid, thumb-wrap preshape of 3032ed4, epsilon 0.077). Since 09094dc
+  // (the controller's thumb declared) it is force closure at the default
+  // 3 s judgement (graspx_dynamic_agreement, epsilon 0.032) but slips by
+  // the end of this benchmark's 5 s (counter force_closure=0); the next
+  // five kinematic grasps do not hold even at 3 s, so it stays the one
+  // timed.
   RunGrasp(state, mug, 0.785398163397448, 0.369599135716446, 0.698131700797732, "robonaut",
            "thumb_wrap");
 }
