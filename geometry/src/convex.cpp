@@ -213,13 +213,14 @@ Convex Convex::Polytope(std::vector<Vector3d> vertices) {
 }
 
 Vector3d Convex::CoreSupport(const Vector3d& d) const {
-  Vector3d p;
-  if (internal::LinkCoreSupport(*this, d, &p)) return p;
   switch (kind) {
     case kPoint:
+      return Vector3d::Zero();
     case kSegment:
+      return Vector3d(0, 0, d.z() >= 0 ? half.z() : -half.z());
     case kBox:
-      break;  // LinkCoreSupport
+      return Vector3d(d.x() >= 0 ? half.x() : -half.x(), d.y() >= 0 ? half.y() : -half.y(),
+                      d.z() >= 0 ? half.z() : -half.z());
     case kCylinder: {
       const double rho = std::hypot(d.x(), d.y());
       const double s = rho > 0 ? half.x() / rho : 0.0;

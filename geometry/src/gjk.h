@@ -29,18 +29,10 @@ bool ClosestOnSimplex(std::array<GjkVertex, 4>& s, int& n, std::array<double, 4>
 /// maps a direction (world) to a support point of the core (world). The
 /// arithmetic is that of ConvexDistance for any supports that return the
 /// same points.
-///
-/// Callers that only need to compare the distance with a threshold stop
-/// early: as soon as the certified lower bound (margins included) reaches
-/// `stop_above`, or the witness distance falls below `stop_below`. The
-/// result is then not converged (distance - lower_bound may exceed the
-/// tolerance) but both stay certified, and the comparison of the lower
-/// bound with either threshold comes out as it would after convergence.
 template <class SupportA, class SupportB>
 Distance GjkDistance(const Eigen::Vector3d& origin_a, double margin_a, const SupportA& support_a,
                      const Eigen::Vector3d& origin_b, double margin_b, const SupportB& support_b,
-                     double tolerance, double stop_above = std::numeric_limits<double>::infinity(),
-                     double stop_below = -std::numeric_limits<double>::infinity()) {
+                     double tolerance) {
   using Eigen::Vector3d;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::array<GjkVertex, 4> s;
@@ -72,7 +64,6 @@ Distance GjkDistance(const Eigen::Vector3d& origin_a, double margin_a, const Sup
     // Converged to tolerance (callers need the distance refined, not only
     // certified positive).
     if (vn - lower <= tolerance) break;
-    if (lower - margin >= stop_above || vn - margin < stop_below) break;
     bool duplicate = false;
     for (int i = 0; i < n; ++i) duplicate = duplicate || (s[i].w - w.w).squaredNorm() < 1e-28;
     if (duplicate) break;
@@ -114,36 +105,9 @@ Distance GjkDistance(const Eigen::Vector3d& origin_a, double margin_a, const Sup
   return r;
 }
 
-/// Convex::CoreSupport for the cores of hand links (point, segment, box),
-/// inline: sets *p and returns true, or returns false for another core.
-/// Convex::CoreSupport uses it, so the arithmetic is the same.
-inline bool LinkCoreSupport(const Convex& c, const Eigen::Vector3d& d, Eigen::Vector3d* p) {
-  switch (c.kind) {
-    case Convex::kPoint:
-      *p = Eigen::Vector3d::Zero();
-      return true;
-    case Convex::kSegment:
-      *p = Eigen::Vector3d(0, 0, d.z() >= 0 ? c.half.z() : -c.half.z());
-      return true;
-    case Convex::kBox:
-      *p = Eigen::Vector3d(d.x() >= 0 ? c.half.x() : -c.half.x(),
-                           d.y() >= 0 ? c.half.y() : -c.half.y(),
-                           d.z() >= 0 ? c.half.z() : -c.half.z());
-      return true;
-    default:
-      return false;
-  }
-}
-
-/// Convex::CoreSupport, inlined where it can be.
-inline Eigen::Vector3d CoreSupport(const Convex& c, const Eigen::Vector3d& d) {
-  Eigen::Vector3d p;
-  return LinkCoreSupport(c, d, &p) ? p : c.CoreSupport(d);
-}
-
 /// The support of a convex shape placed by X (world = X * core).
 inline Eigen::Vector3d PlacedSupport(const PlacedConvex& p, const Eigen::Vector3d& d) {
-  return p.X * CoreSupport(*p.shape, p.X.linear().transpose() * d);
+  return p.X * p.shape->CoreSupport(p.X.linear().transpose() * d);
 }
 
 }  // namespace graspx::geometry::internal

@@ -5,8 +5,6 @@
 #include <limits>
 #include <numeric>
 
-#include <Eigen/Eigenvalues>
-
 #include "gjk.h"
 
 namespace graspx::geometry {
@@ -30,30 +28,29 @@ double AabbDistance(const Vector3d& lo1, const Vector3d& hi1, const Vector3d& lo
   return std::sqrt(d2);
 }
 
-/// Distance from the point p to the oriented box.
-double PointBoxDistance(const Vector3d& p, const OrientedBox& box) {
-  const Vector3d q = box.R.transpose() * (p - box.c);
-  return (q - q.cwiseMax(-box.e).cwiseMin(box.e)).norm();
+/// Distance from the point p to the box [lo, hi].
+double PointBoxDistance(const Vector3d& p, const Vector3d& lo, const Vector3d& hi) {
+  return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
 }
 
 /// True when a point of the shape `a` is certainly closer than `threshold`
-/// to the oriented box, so that the box's certified lower bound (at most the
+/// to the box [lo, hi], so that the box's certified lower bound (at most the
 /// true distance) is below the threshold too and would not prune the node:
 /// the best witness found so far (a point of a's surface), or a's support
 /// point towards the box's centre. 1e-12 m covers the rounding of both the
 /// bound and the lower bound it stands for.
-bool SurelyCloser(const PlacedConvex& a, const Distance& best, const OrientedBox& box,
-                  double threshold) {
+bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& lo,
+                  const Vector3d& hi, double threshold) {
   constexpr double kRounding = 1e-12;
   if (threshold >= 1e299) return true;  // nothing found yet (cutoff 1e300): nothing prunes
-  if (std::isfinite(best.distance) && PointBoxDistance(best.p_a, box) < threshold - kRounding)
+  if (std::isfinite(best.distance) && PointBoxDistance(best.p_a, lo, hi) < threshold - kRounding)
     return true;
-  const Vector3d d = box.c - a.X.translation();
+  const Vector3d d = 0.5 * (lo + hi) - a.X.translation();
   const double dn = d.norm();
   if (!(dn > 0)) return false;
-  const Vector3d p = a.X * internal::CoreSupport(*a.shape, a.X.linear().transpose() * d) +
-                     (a.shape->margin / dn) * d;
-  return PointBoxDistance(p, box) < threshold - kRounding;
+  const Vector3d p =
+      a.X * a.shape->CoreSupport(a.X.linear().transpose() * d) + (a.shape->margin / dn) * d;
+  return PointBoxDistance(p, lo, hi) < threshold - kRounding;
 }
 /// A certified lower bound on the distance between the placed shape `a` and
 /// a triangle lying in the slab lo <= n . x <= hi (n unit, or zero): how far
@@ -62,10 +59,8 @@ bool SurelyCloser(const PlacedConvex& a, const Distance& best, const OrientedBox
 double SlabGap(const PlacedConvex& a, const Vector3d& n, double lo, double hi) {
   const Vector3d n_S = a.X.linear().transpose() * n;
   const double offset = n.dot(a.X.translation());
-  const double above =
-      n_S.dot(internal::CoreSupport(*a.shape, -n_S)) + offset - hi;  // min of n . x - hi
-  const double below =
-      lo - n_S.dot(internal::CoreSupport(*a.shape, n_S)) - offset;  // lo - max of n . x
+  const double above = n_S.dot(a.shape->CoreSupport(-n_S)) + offset - hi;  // min of n . x - hi
+  const double below = lo - n_S.dot(a.shape->CoreSupport(n_S)) - offset;   // lo - max of n . x
   return std::max(above, below) - a.shape->margin;
 }
 
@@ -120,8 +115,7 @@ struct LocalCore {
 
 /// The exact distance between the placed shape `a` and a triangle of the
 /// mesh (ConvexDistance with the triangle placed at the identity).
-Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri,
-                          double stop_above = kInf) {
+Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri) {
   const Vector3d zero = Vector3d::Zero();
   return internal::GjkDistance(
       a.X.translation(), a.shape->margin,
@@ -139,53 +133,23 @@ Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& 
         }
         return Vector3d(tri[best] + zero);
       },
-      1e-9, stop_above);
+      1e-9);
 }
 
-/// The certified lower bound of ConvexDistance(a, box, 1e-6) for an
-/// oriented box.
-Distance BoxDistance(const PlacedConvex& a, const OrientedBox& box, double threshold) {
+/// The certified lower bound of ConvexDistance(a, box, 1e-6) for the
+/// axis-aligned box of half extents `half` centred at `centre`.
+Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d& centre) {
   return internal::GjkDistance(
       a.X.translation(), a.shape->margin,
-      [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, box.c, 0.0,
+      [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, centre, 0.0,
       [&](const Vector3d& d) {
-        const Vector3d d_B = box.R.transpose() * d;
-        return Vector3d(box.c + box.R * Vector3d(d_B.x() >= 0 ? box.e.x() : -box.e.x(),
-                                                 d_B.y() >= 0 ? box.e.y() : -box.e.y(),
-                                                 d_B.z() >= 0 ? box.e.z() : -box.e.z()));
+        // Convex::CoreSupport of a box, then the translation.
+        return Vector3d(Vector3d(d.x() >= 0 ? half.x() : -half.x(),
+                                 d.y() >= 0 ? half.y() : -half.y(),
+                                 d.z() >= 0 ? half.z() : -half.z()) +
+                        centre);
       },
-      1e-6, threshold, threshold);
-}
-
-/// The oriented box of the triangles order[begin, end): axes the principal
-/// directions of their vertices, extents their range along each, widened by
-/// 1e-12 m against the rounding of the projections (the box holds every
-/// vertex, hence every triangle).
-OrientedBox FitBox(const std::vector<std::array<Vector3d, 3>>& tris, const std::vector<int>& order,
-                   int begin, int end) {
-  Vector3d mean = Vector3d::Zero();
-  for (int i = begin; i < end; ++i) {
-    for (const Vector3d& v : tris[order[i]]) mean += v;
-  }
-  mean /= 3.0 * (end - begin);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i = begin; i < end; ++i) {
-    for (const Vector3d& v : tris[order[i]]) cov += (v - mean) * (v - mean).transpose();
-  }
-  OrientedBox box;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  if (eig.info() == Eigen::Success && eig.eigenvectors().allFinite()) box.R = eig.eigenvectors();
-  Vector3d lo = Vector3d::Constant(kInf), hi = Vector3d::Constant(-kInf);
-  for (int i = begin; i < end; ++i) {
-    for (const Vector3d& v : tris[order[i]]) {
-      const Vector3d q = box.R.transpose() * (v - mean);
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-  }
-  box.e = (0.5 * (hi - lo)).array() + 1e-12;
-  box.c = mean + box.R * (0.5 * (hi + lo));
-  return box;
+      1e-6);
 }
 
 }  // namespace
@@ -220,7 +184,6 @@ int MeshTree::Build(int begin, int end) {
   }
   const int index = static_cast<int>(nodes_.size());
   nodes_.push_back(node);
-  boxes_.push_back(FitBox(tris_, order_, begin, end));
   if (end - begin <= 4) {
     nodes_[index].begin = begin;
     nodes_[index].end = end;
@@ -263,14 +226,11 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
     const Pending next = stack[--top];
     const Node& node = nodes_[next.node];
     double dn = next.dn;
-    const OrientedBox& box = boxes_[next.node];
     if (dn < keep * best_upper && node.left >= 0 && std::isfinite(best_upper) &&
-        !SurelyCloser(a, best, box, keep * best_upper)) {
-      // The shape's axis-aligned box is loose for rotated shapes, and a
-      // node's axis-aligned box for curved patches of surface: bound the
-      // node by the distance between the shape and the node's oriented box
-      // (thin along the patch's normal).
-      const Distance db = BoxDistance(a, box, keep * best_upper);
+        !SurelyCloser(a, best, node.lo, node.hi, keep * best_upper)) {
+      // The shape's axis-aligned box is loose for rotated shapes: bound the
+      // node by the exact distance between the shape and the node's box.
+      const Distance db = BoxDistance(a, 0.5 * (node.hi - node.lo), 0.5 * (node.hi + node.lo));
       if (!db.intersecting) dn = std::max(dn, db.lower_bound);
     }
     if (dn >= keep * best_upper) {
@@ -285,21 +245,15 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
           best_lower = std::min(best_lower, dt);
           continue;
         }
-        const Slab& slab = tri_slab_[t];
-        const double gap =
-            std::max(core.TriangleGap(tris_[t]), SlabGap(a, slab.n, slab.lo, slab.hi));
         // A triangle certainly farther than the best (by more than GJK's
         // tolerance, so that its lower bound would not be below the best
-        // distance either) changes nothing: skip its GJK. With slack, a
-        // triangle whose certified bound is already beyond the pruning
-        // threshold is pruned by that bound, as a node would be.
-        if (gap >= best_upper + kCertain) continue;
-        if (slack > 0 && gap >= keep * best_upper) {
-          best_lower = std::min(best_lower, gap);
+        // distance either) changes nothing: skip its GJK.
+        const Slab& slab = tri_slab_[t];
+        if (core.TriangleGap(tris_[t]) >= best_upper + kCertain ||
+            SlabGap(a, slab.n, slab.lo, slab.hi) >= best_upper + kCertain) {
           continue;
         }
-        const Distance d =
-            TriangleDistance(a, tris_[t], slack > 0 ? keep * best_upper : best_upper + kCertain);
+        const Distance d = TriangleDistance(a, tris_[t]);
         best_lower = std::min(best_lower, d.lower_bound);
         if (d.distance < best_upper || (d.intersecting && !best.intersecting)) {
           best_upper = d.distance;

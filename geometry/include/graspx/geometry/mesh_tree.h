@@ -1,9 +1,7 @@
 #pragma once
 /// @file
 /// Distances between a convex shape and a static triangle mesh: an AABB tree
-/// over the triangles whose nodes also carry oriented boxes (their
-/// vertices' principal axes), pruned by certified shape-box distances, with
-/// GJK per triangle.
+/// over the triangles, pruned by exact box distances, with GJK per triangle.
 #include <array>
 #include <vector>
 
@@ -13,14 +11,6 @@
 #include "graspx/geometry/convex.h"
 
 namespace graspx::geometry {
-
-/// An oriented box in a frame F: centre c, axes the columns of R
-/// (orthonormal), half extents e (m) along them.
-struct OrientedBox {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  Eigen::Vector3d e = Eigen::Vector3d::Zero();
-};
 
 /// A static triangle mesh with an AABB tree, for distance queries. The mesh
 /// frame is M; queries place the convex shape in M.
@@ -45,7 +35,7 @@ class MeshTree {
 
  private:
   struct Node {
-    Eigen::Vector3d lo, hi;     // axis-aligned bounds
+    Eigen::Vector3d lo, hi;
     int left = -1, right = -1;  // children; -1 for a leaf
     int begin = 0, end = 0;     // leaf: range in order_
   };
@@ -59,7 +49,6 @@ class MeshTree {
   std::vector<Slab> tri_slab_;
   std::vector<int> order_;
   std::vector<Node> nodes_;
-  std::vector<OrientedBox> boxes_;  // per node: oriented bounds (principal axes of its vertices)
 };
 
 }  // namespace graspx::geometry
