@@ -226,6 +226,19 @@ TEST(ExecuteGrasp, ApproachEndsAsTheKinematicOne) {
   EXPECT_GT(close, 0.9 * touched);
 }
 
+// Two executions that must be the same bit for bit.
+void ExpectSameOutcome(const DynamicOutcome& a, const DynamicOutcome& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.joints, b.joints);
+  EXPECT_EQ(a.final_grasp_force, b.final_grasp_force);
+  EXPECT_EQ(a.epsilon_l1, b.epsilon_l1);
+  EXPECT_EQ(a.object_displacement, b.object_displacement);
+  EXPECT_EQ(a.max_penetration, b.max_penetration);
+  EXPECT_EQ(a.contacts.size(), b.contacts.size());
+  EXPECT_TRUE(a.X_OH.isApprox(b.X_OH, 0.0));
+}
+
 TEST(ExecuteGrasp, Deterministic) {
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;
@@ -233,11 +246,7 @@ TEST(ExecuteGrasp, Deterministic) {
   const auto X = F().Pregrasp("wrap", M_PI / 2, 0, 0);
   const DynamicOutcome a = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
   const DynamicOutcome b = ExecuteGrasp(F().object, F().hand, g, X, 0.0, opt);
-  EXPECT_EQ(a.status, b.status);
-  EXPECT_EQ(a.joints, b.joints);
-  EXPECT_EQ(a.final_grasp_force, b.final_grasp_force);
-  EXPECT_EQ(a.contacts.size(), b.contacts.size());
-  EXPECT_TRUE(a.X_OH.isApprox(b.X_OH, 0.0));
+  ExpectSameOutcome(a, b);
 }
 
 // The pair cull (DynamicOptions::cull_pairs) skips only narrow-phase tests
@@ -274,15 +283,7 @@ TEST(ExecuteGrasp, CullingThePairsChangesNothing) {
     const DynamicOutcome x = ExecuteGrasp(sim, g, sim.PregraspPose(g, a), 0.0, culled);
     const DynamicOutcome y = ExecuteGrasp(sim, g, sim.PregraspPose(g, a), 0.0, all);
     EXPECT_NE(x.status, planner::GraspStatus::kNoContact);
-    EXPECT_EQ(x.status, y.status);
-    EXPECT_EQ(x.steps, y.steps);
-    EXPECT_EQ(x.joints, y.joints);
-    EXPECT_EQ(x.final_grasp_force, y.final_grasp_force);
-    EXPECT_EQ(x.epsilon_l1, y.epsilon_l1);
-    EXPECT_EQ(x.object_displacement, y.object_displacement);
-    EXPECT_EQ(x.max_penetration, y.max_penetration);
-    EXPECT_EQ(x.contacts.size(), y.contacts.size());
-    EXPECT_TRUE(x.X_OH.isApprox(y.X_OH, 0.0));
+    ExpectSameOutcome(x, y);
   }
 }
 
