@@ -485,6 +485,7 @@ void BulletScene::Impl::BuildHinges() {
                                                  Bt(frameB), true);
     const auto [lower, upper] = JointRange(hand, j);
     h->setLimit(lower, upper, 0.9, 0.3, 1.0);
+    h->setParam(BT_CONSTRAINT_ERP, static_cast<btScalar>(params.joint_erp));
     hinge[j] = h.get();
     // Collisions of the two bodies are decided by the self-collision pairs.
     world->addConstraint(h.get(), false);
@@ -626,6 +627,23 @@ void BulletScene::Impl::FixupContacts() {
   }
 }
 
+namespace {
+
+void SetSolverInfo(const SceneParams& p, btContactSolverInfo* info) {
+  info->m_numIterations = p.solver_iterations;
+  // The world's erp is the contacts' (the hinges have their own, joint_erp);
+  // erp2 is that of the split-impulse pass.
+  info->m_erp = info->m_erp2 = static_cast<btScalar>(p.contact_erp);
+  if (p.split_impulse) {
+    info->m_splitImpulse = 1;
+    info->m_splitImpulsePenetrationThreshold = 0;
+  }
+  info->m_warmstartingFactor = static_cast<btScalar>(p.warm_starting);
+  if (p.friction_directions == 2) info->m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+}
+
+}  // namespace
+
 BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& hand,
                          const hands::GraspType& grasp, const Isometry3d& X_WH,
                          const HandMaterials& materials, const SceneParams& params)
@@ -646,7 +664,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   s.world = std::make_unique<GraspWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
                                          s.config.get(), [&s] { s.FixupContacts(); });
   s.world->setGravity(btVector3(0, 0, -kGravity));
-  s.world->getSolverInfo().m_numIterations = params.solver_iterations;
+  SetSolverInfo(params, &s.world->getSolverInfo());
   s.SetupContactRules(materials);
   s.BuildTable(materials);
   s.BuildObject();

@@ -53,8 +53,15 @@ double ObjectOutsideMargin(const objects::Object& object);
 
 /// Numerical settings of the world.
 struct SceneParams {
-  double step = 1e-3;          ///< fixed step (s)
-  int solver_iterations = 20;  ///< sequential-impulse iterations
+  double step = 1e-3;  ///< fixed step (s)
+  /// The solver settings (DynamicOptions' fields of the same names: units,
+  /// ranges and defaults there).
+  int solver_iterations = 20;
+  int friction_directions = 1;
+  double contact_erp = 0.2;
+  double joint_erp = 0.2;
+  bool split_impulse = false;
+  double warm_starting = 0.85;
   /// The hand link pairs that collide with each other (the kinematic
   /// simulator's, planner::GraspSimulator::SelfCollisionPairs), except those
   /// that already penetrate at the preshape; empty: none do.

@@ -49,6 +49,11 @@ void CheckOptions(const DynamicOptions& opt) {
             std::isfinite(opt.lift_height + opt.lift_speed + opt.lift_hold),
         "lift parameters");
   check(opt.solver_iterations >= 1 && opt.solver_iterations <= 1000, "solver_iterations");
+  check(opt.friction_directions == 1 || opt.friction_directions == 2,
+        "friction_directions (must be 1 or 2)");
+  check(opt.contact_erp >= 0 && opt.contact_erp <= 1, "contact_erp (must be in [0, 1])");
+  check(opt.joint_erp >= 0 && opt.joint_erp <= 1, "joint_erp (must be in [0, 1])");
+  check(opt.warm_starting >= 0 && opt.warm_starting <= 1, "warm_starting (must be in [0, 1])");
   check(opt.cone_edges >= 3 && opt.cone_edges <= 64, "cone_edges");
   check(opt.judgement_tolerance >= 0 && opt.judgement_tolerance <= 0.01, "judgement_tolerance");
 }
@@ -76,6 +81,11 @@ SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptio
   SceneParams p;
   p.step = opt.step;
   p.solver_iterations = opt.solver_iterations;
+  p.friction_directions = opt.friction_directions;
+  p.contact_erp = opt.contact_erp;
+  p.joint_erp = opt.joint_erp;
+  p.split_impulse = opt.split_impulse;
+  p.warm_starting = opt.warm_starting;
   if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
   p.drive_all_dofs = opt.drive_all_dofs;
   p.cull_pairs = opt.cull_pairs;
@@ -363,6 +373,9 @@ void Judge(const Execution& ex, const Vector3d& p_W_com_start, DynamicOutcome* o
   out->X_OH = X_OW * ex.scene.wrist_pose();
   out->object_displacement = (ex.scene.ObjectCom() - p_W_com_start).norm();
   out->table_contact = ex.Touching(PairKind::kHandTable);
+  for (const ScenePoint& p : ex.contacts)
+    if (p.kind == PairKind::kHandObject)
+      out->final_penetration = std::max(out->final_penetration, -p.distance);
   out->status = planner::GraspStatus::kNoForceClosure;
   if (out->contacts.empty()) return;  // the object was touched and lost
   planner::WrenchSpaceParams wp;

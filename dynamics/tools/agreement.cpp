@@ -100,6 +100,58 @@ void Trace(const planner::GraspSimulator& sim, const hands::GraspType& grasp,
   }
 }
 
+/// Parses one solver-setting flag at argv[*i] into `opt` (docs/dynamics.md,
+/// "Solver settings"); false if argv[*i] is not one.
+bool ParseSolverFlag(int argc, char** argv, int* i, dynamics::DynamicOptions* opt) {
+  const std::string a = argv[*i];
+  const bool value = *i + 1 < argc;
+  if (a == "--iterations" && value) {
+    opt->solver_iterations = std::atoi(argv[++*i]);
+  } else if (a == "--step" && value) {
+    opt->step = std::atof(argv[++*i]);
+  } else if (a == "--friction-directions" && value) {
+    opt->friction_directions = std::atoi(argv[++*i]);
+  } else if (a == "--contact-erp" && value) {
+    opt->contact_erp = std::atof(argv[++*i]);
+  } else if (a == "--joint-erp" && value) {
+    opt->joint_erp = std::atof(argv[++*i]);
+  } else if (a == "--split-impulse") {
+    opt->split_impulse = true;
+  } else if (a == "--warm-starting" && value) {
+    opt->warm_starting = std::atof(argv[++*i]);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// The physics figures of the best grasps' executions (region rule): the
+/// deepest object penetration, the object's displacement, the cost.
+void PrintPhysics(const std::vector<Dynamic>& dyn) {
+  if (dyn.empty()) return;
+  std::vector<double> pen, fin, disp;
+  double wall = 0, simulated = 0;
+  for (const Dynamic& d : dyn) {
+    pen.push_back(1e3 * d.regions.max_penetration);
+    fin.push_back(1e3 * d.regions.final_penetration);
+    disp.push_back(1e3 * d.regions.object_displacement);
+    wall += d.regions.wall_time;
+    simulated += d.regions.sim_time;
+  }
+  std::sort(pen.begin(), pen.end());
+  std::sort(fin.begin(), fin.end());
+  std::sort(disp.begin(), disp.end());
+  const auto median = [](const std::vector<double>& v) {
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  std::printf(
+      "; peak penetration median %.2f max %.2f mm; final median %.2f max %.2f mm; displacement "
+      "median %.1f max %.1f mm; cost %.0f ms per s simulated",
+      median(pen), pen.back(), median(fin), fin.back(), median(disp), disp.back(),
+      1e3 * wall / std::max(simulated, 1e-9));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -107,12 +159,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: %s OBJECT MODEL HAND GRASP [--top N] [--threads T] [--approaches] "
                  "[--tolerance M] [--no-thumb] [--link-force] [--drive-all] [--kp K] [--ramp S] "
-                 "[--force N]\n",
+                 "[--force N] [--regions-only] [--iterations N] [--step S] "
+                 "[--friction-directions 1|2] [--contact-erp E] "
+                 "[--joint-erp E] [--split-impulse] [--warm-starting F]\n",
                  argv[0]);
     return 2;
   }
   int top = 10, threads = 2, trace = 0;
-  bool approaches = false, no_thumb = false;
+  bool approaches = false, no_thumb = false, regions_only = false;
   dynamics::DynamicOptions base;  // the options of every closing run
   double tolerance = 0.0;
   for (int i = 5; i < argc; ++i) {
@@ -135,6 +189,9 @@ int main(int argc, char** argv) {
       base.ramp_time = std::atof(argv[++i]);
     } else if (a == "--force" && i + 1 < argc) {
       base.desired_force = std::atof(argv[++i]);
+    } else if (a == "--regions-only") {
+      regions_only = true;
+    } else if (ParseSolverFlag(argc, argv, &i, &base)) {
     } else if (a == "--approaches") {
       approaches = true;
     } else if (a == "--tolerance" && i + 1 < argc) {
@@ -179,6 +236,7 @@ int main(int argc, char** argv) {
     if (!log.rows.empty())
       for (int s = 0; s < log.rows.back().tactile.size(); ++s)
         dyn[k].pads.push_back(log.rows.back().tactile(s));
+    if (regions_only) return;
     opt.judgement = dynamics::JudgementContacts::kBulletPoints;
     dyn[k].bullet = dynamics::ExecuteGrasp(sim, grasp, X, 0.0, opt);
   });
@@ -196,24 +254,26 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "%2zu (%.3f,%.3f,%.3f) kin eps %.4f [%s] | regions %s eps %.4f [%s] | bullet %s eps "
-        "%.4f [%s] | f2 %.2f N pads %s | disp %.1f mm pen %.2f mm table %d\n",
+        "%.4f [%s] | f2 %.2f N pads %s | disp %.1f mm pen %.2f / %.2f mm table %d\n",
         k + 1, a.theta, a.phi, a.psi, kin[fc[k]].quality.epsilon_l1,
         LinkCounts(hand, kin[fc[k]].contacts).c_str(),
         planner::StatusName(d.regions.status).c_str(), d.regions.epsilon_l1,
         LinkCounts(hand, d.regions.contacts).c_str(), planner::StatusName(d.bullet.status).c_str(),
         d.bullet.epsilon_l1, LinkCounts(hand, d.bullet.contacts).c_str(),
         d.regions.final_grasp_force, pads.c_str(), 1e3 * d.regions.object_displacement,
-        1e3 * d.regions.max_penetration, d.regions.table_contact ? 1 : 0);
+        1e3 * d.regions.max_penetration, 1e3 * d.regions.final_penetration,
+        d.regions.table_contact ? 1 : 0);
   }
   std::printf(
       "%s %s %s %s: kinematic contact %zu, force closure %d; best %zu held: regions %d, "
-      "bullet points %d",
+      "bullet points %s",
       argv[1], argv[2], argv[3], argv[4], touched.size(),
       static_cast<int>(std::count_if(kin.begin(), kin.end(),
                                      [](const planner::GraspOutcome& o) {
                                        return o.status == planner::GraspStatus::kForceClosure;
                                      })),
-      fc.size(), held_regions, held_bullet);
+      fc.size(), held_regions, regions_only ? "-" : std::to_string(held_bullet).c_str());
+  PrintPhysics(dyn);
   if (approaches) {
     std::vector<planner::GraspStatus> end(touched.size());
     ParallelFor(static_cast<int>(touched.size()), threads, [&](int k) {

@@ -2,6 +2,7 @@
 #include "graspx/dynamics/execute.h"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <thread>
 
@@ -109,6 +110,10 @@ TEST(ExecuteGrasp, StabilityVariableX4IsTheFingersDifference) {
 TEST(ExecuteGrasp, NoSinkingIntoTableOrFingers) {
   const WrapRun& r = RiceWrap();
   EXPECT_LT(r.out.max_penetration, 0.002);
+  // The held grasp's penetration (at the judgement) is a step of the peak's
+  // history, and small once the fingers have settled.
+  EXPECT_LE(r.out.final_penetration, r.out.max_penetration);
+  EXPECT_LT(r.out.final_penetration, 5e-4);
   // The box still stands on the table (its COM did not drop).
   EXPECT_LT(r.out.object_displacement, 0.1);
 }
@@ -235,6 +240,7 @@ void ExpectSameOutcome(const DynamicOutcome& a, const DynamicOutcome& b) {
   EXPECT_EQ(a.epsilon_l1, b.epsilon_l1);
   EXPECT_EQ(a.object_displacement, b.object_displacement);
   EXPECT_EQ(a.max_penetration, b.max_penetration);
+  EXPECT_EQ(a.final_penetration, b.final_penetration);
   EXPECT_EQ(a.contacts.size(), b.contacts.size());
   EXPECT_TRUE(a.X_OH.isApprox(b.X_OH, 0.0));
 }
@@ -284,6 +290,55 @@ TEST(ExecuteGrasp, CullingThePairsChangesNothing) {
     const DynamicOutcome y = ExecuteGrasp(sim, g, sim.PregraspPose(g, a), 0.0, all);
     EXPECT_NE(x.status, planner::GraspStatus::kNoContact);
     ExpectSameOutcome(x, y);
+  }
+}
+
+// The solver settings (docs/dynamics.md, "Solver settings"): each bad value
+// is rejected naming its field, and each other valid value reaches Bullet
+// (the closing differs from the default's).
+TEST(ExecuteGrasp, SolverSettingsAreValidatedAndTakeEffect) {
+  struct Case {
+    std::string field;
+    std::function<void(DynamicOptions*)> bad, other;
+  };
+  const Case cases[] = {
+      {"solver_iterations", [](DynamicOptions* o) { o->solver_iterations = 0; },
+       [](DynamicOptions* o) { o->solver_iterations = 60; }},
+      {"friction_directions", [](DynamicOptions* o) { o->friction_directions = 3; },
+       [](DynamicOptions* o) { o->friction_directions = 2; }},
+      {"contact_erp", [](DynamicOptions* o) { o->contact_erp = 1.5; },
+       [](DynamicOptions* o) { o->contact_erp = 0.8; }},
+      {"joint_erp", [](DynamicOptions* o) { o->joint_erp = -0.1; },
+       [](DynamicOptions* o) { o->joint_erp = 0.8; }},
+      {"warm_starting", [](DynamicOptions* o) { o->warm_starting = std::nan(""); },
+       [](DynamicOptions* o) { o->warm_starting = 1.0; }},
+      {"split_impulse", nullptr, [](DynamicOptions* o) { o->split_impulse = true; }},
+  };
+  const auto& g = F().hand.FindGraspType("wrap");
+  const auto X = F().Pregrasp("wrap", M_PI / 2, kWrapPhi, 0);
+  DynamicOptions base;
+  base.close_time = 0.6;
+  base.settle_time = 0.0;
+  const DynamicOutcome reference = ExecuteGrasp(F().object, F().hand, g, X, 0.0, base);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    if (c.bad) {
+      DynamicOptions bad = base;
+      c.bad(&bad);
+      try {
+        ExecuteGrasp(F().object, F().hand, g, X, 0.0, bad);
+        ADD_FAILURE() << "accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(c.field), std::string::npos) << e.what();
+      }
+    }
+    DynamicOptions other = base;
+    c.other(&other);
+    const DynamicOutcome o = ExecuteGrasp(F().object, F().hand, g, X, 0.0, other);
+    EXPECT_NE(o.status, planner::GraspStatus::kNoContact);
+    EXPECT_GT((o.joints - reference.joints).cwiseAbs().maxCoeff() +
+                  std::abs(o.object_displacement - reference.object_displacement),
+              0.0);
   }
 }
 

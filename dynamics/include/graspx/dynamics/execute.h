@@ -68,11 +68,35 @@ struct DynamicOptions {
   /// default: welded at the preshape held more of the best kinematic grasps
   /// (docs/dynamics.md, Barrett wrap rice box 9 vs 6 of 10).
   bool drive_all_dofs = false;
-  bool lift_test = false;      ///< raise the hand by lift_height after the settle time
-  double lift_height = 0.05;   ///< m
-  double lift_speed = 0.1;     ///< m/s
-  double lift_hold = 0.3;      ///< s held at the top before checking
-  int solver_iterations = 20;  ///< Bullet sequential-impulse iterations
+  bool lift_test = false;     ///< raise the hand by lift_height after the settle time
+  double lift_height = 0.05;  ///< m
+  double lift_speed = 0.1;    ///< m/s
+  double lift_hold = 0.3;     ///< s held at the top before checking
+  /// Sweeps of Bullet's sequential-impulse solver (projected Gauss-Seidel
+  /// over the contact, friction, joint and motor rows) per step, in
+  /// [1, 1000]. The solver settings below default to Bullet's values;
+  /// docs/dynamics.md "Solver settings" measures them.
+  int solver_iterations = 20;
+  /// Friction directions per contact point, 1 or 2. 1 (Bullet's default):
+  /// one row along the sliding velocity (an arbitrary tangent when at rest),
+  /// so a contact resists sliding only in that direction within a step; 2:
+  /// also the perpendicular one (the friction pyramid of the contact).
+  int friction_directions = 1;
+  /// Fraction of a contact's penetration removed per step (Bullet's
+  /// contact ERP), in [0, 1]; 0.2 (Bullet's default).
+  double contact_erp = 0.2;
+  /// Fraction of a hinge's positional and limit error corrected per step
+  /// (the hinges' ERP), in [0, 1]; 0.2 (Bullet's default).
+  double joint_erp = 0.2;
+  /// Every contact penetration is removed by a separate position pass that
+  /// adds no momentum (Bullet's split impulse from 0 m of depth). false
+  /// (default): Bullet's default, which splits only penetrations deeper
+  /// than 4 cm, so that the contacts here are pushed apart by a velocity
+  /// bias (Baumgarte: contact_erp * depth / step).
+  bool split_impulse = false;
+  /// Fraction of the previous step's impulses the solver starts from, in
+  /// [0, 1]; 0.85 (Bullet's).
+  double warm_starting = 0.85;
   /// Bullet's narrow phase (GJK, EPA) skips the shape pairs that cannot
   /// make a contact point: hand links that do not collide with each other,
   /// shapes whose bounds are farther apart than the contact distance. The
@@ -116,6 +140,9 @@ struct DynamicOutcome {
   double final_grasp_force = 0.0;  ///< filtered controlled grasp force f2_act (N)
   double object_displacement = 0.0;  ///< |COM displacement| start -> judgement (m)
   double max_penetration = 0.0;      ///< deepest object contact (table or hand) seen (m, >= 0)
+  /// Deepest hand-object contact at the judgement (m, >= 0): the steady
+  /// penetration of the held grasp, where max_penetration is the peak.
+  double final_penetration = 0.0;
   /// Hand-table contact (within 0.5 mm) at the judgement: a finger stopped
   /// on the table while closing (GraspIt!'s rule: it simply stops there).
   bool table_contact = false;
