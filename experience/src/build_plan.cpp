@@ -2,6 +2,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <string>
+#include <tuple>
 
 #include "graspx/dynamics/execute.h"
 #include "graspx/experience/inputs.h"
@@ -40,9 +43,19 @@ BuildPlan ResolvePlan(const BuildRequest& request, const Reporter& reporter) {
   plan.dynamic = request.dynamic;
   plan.controller = request.controller;
   plan.mode = request.dynamic ? "dynamic" : "kinematic";
+  // A manifest names each object once per hand (and each hand once per
+  // object): load each once and copy it.
+  std::map<std::tuple<std::string, std::string, std::string>, const objects::Object*> objects;
+  std::map<std::string, const hands::HandModel*> hands_by_name;
   for (const BuildJob& j : request.jobs) {
-    auto job = std::make_unique<PlanJob>(PlanJob{LoadObject({j.object, j.model, j.units}, reporter),
-                                                 hands::LoadHand(j.hand), nullptr});
+    const auto object_key = std::make_tuple(j.object, j.model, j.units);
+    const auto o = objects.find(object_key);
+    const auto h = hands_by_name.find(j.hand);
+    auto job = std::make_unique<PlanJob>(PlanJob{
+        o != objects.end() ? *o->second : LoadObject({j.object, j.model, j.units}, reporter),
+        h != hands_by_name.end() ? *h->second : hands::LoadHand(j.hand), nullptr});
+    objects.emplace(object_key, &job->object);
+    hands_by_name.emplace(j.hand, &job->hand);
     for (const hands::GraspType& g : GraspTypes(job->hand, j.grasp)) {
       const bool precision = g.kind == hands::GraspType::Kind::kPrecision;
       const planner::ApproachGrid grid = j.grid.empty()

@@ -5,6 +5,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -143,6 +146,43 @@ TEST(Build, StopRequestEndsBetweenChunksAndTheRerunCompletes) {
   EXPECT_EQ(rest.rows, total);
   EXPECT_EQ(RunBuild(SmallBuild(dir / "clean.db")).rows, total);
   ExpectSameRows(Rows(dir / "stop.db"), Rows(dir / "clean.db"));
+}
+
+/// An open box (no top), 60 x 60 x 80 mm: its load warns.
+std::string OpenBoxObj() {
+  std::string s;
+  for (double z : {0.0, 0.08})
+    for (auto [x, y] : {std::pair{-0.03, -0.03}, {0.03, -0.03}, {0.03, 0.03}, {-0.03, 0.03}})
+      s += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n";
+  return s +
+         "f 1 3 2\nf 1 4 3\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\n"
+         "f 4 1 5\nf 4 5 8\n";
+}
+
+TEST(Build, AnObjectNamedForTwoHandsIsLoadedOnceAndActsAsTwoLoads) {
+  ScratchDir dir;
+  const std::string mesh = (dir / "open.obj").string();
+  test::WriteFile(mesh, OpenBoxObj());
+  BuildRequest both = SmallBuild(dir / "both.db");
+  both.jobs = {{mesh, "full", "m", "barrett", "wrap", "2x3x2"},
+               {mesh, "full", "m", "robonaut", "thumb_wrap", "2x3x2"}};
+  std::vector<std::string> warnings;
+  Reporter reporter;
+  reporter.warn = [&](const std::string& w) { warnings.push_back(w); };
+  EXPECT_EQ(RunBuild(both, reporter).rows, 2 * 2 * 3 * 2);
+  // One load's warnings (the mesh is open), not two loads'.
+  ASSERT_FALSE(warnings.empty());
+  std::vector<std::string> once;
+  BuildRequest alone = SmallBuild(dir / "alone.db");
+  alone.jobs = {both.jobs[1]};
+  reporter.warn = [&](const std::string& w) { once.push_back(w); };
+  RunBuild(alone, reporter);
+  EXPECT_EQ(warnings, once);
+  // The second job's rows are those of a build of it alone.
+  std::vector<database::GraspRecord> robonaut;
+  for (const auto& r : Rows(dir / "both.db"))
+    if (r.key.hand == "robonaut") robonaut.push_back(r);
+  ExpectSameRows(robonaut, Rows(dir / "alone.db"));
 }
 
 TEST(Build, BadInputThrowsInputErrorAndWritesNothing) {
