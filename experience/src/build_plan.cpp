@@ -142,4 +142,42 @@ database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& swee
   return r;
 }
 
+std::vector<database::GraspRecord> EvaluateGridPoints(const BuildPlan& plan, const Sweep& sweep,
+                                                      const std::vector<int>& indices) {
+  std::vector<database::GraspRecord> records;
+  records.reserve(indices.size());
+  if (plan.dynamic) {
+    for (int index : indices) records.push_back(EvaluateGridPoint(plan, sweep, index));
+    return records;
+  }
+  const PlanJob& job = plan.job(sweep);
+  const int n_retract = sweep.grid.n_retract;
+  for (std::size_t begin = 0; begin < indices.size();) {
+    // The run of consecutive retract variants of one direction.
+    std::size_t end = begin + 1;
+    while (end < indices.size() && indices[end] == indices[end - 1] + 1 &&
+           indices[end] / n_retract == indices[begin] / n_retract) {
+      ++end;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<planner::Approach> approaches;
+    std::vector<double> retracts;
+    for (std::size_t i = begin; i < end; ++i) {
+      approaches.push_back(sweep.grid.at(indices[i]));
+      retracts.push_back(approaches.back().retract);
+    }
+    const std::vector<planner::GraspOutcome> outs = job.simulator->SimulateRetracts(
+        sweep.grasp, job.simulator->PregraspPose(sweep.grasp, approaches.front()), retracts);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+        static_cast<double>(end - begin);
+    for (std::size_t i = 0; i < outs.size(); ++i) {
+      records.push_back(ToRecord(outs[i], approaches[i], job.object, job.hand, sweep.grasp.name,
+                                 plan.mode, seconds));
+    }
+    begin = end;
+  }
+  return records;
+}
+
 }  // namespace graspx::experience::internal

@@ -64,4 +64,12 @@ std::string HandHash(const hands::HandModel& hand);
 /// its database record.
 database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& sweep, int index);
 
+/// The records of grid points `indices` of `sweep`, in order: those of
+/// EvaluateGridPoint, bit for bit, except that in a kinematic plan the
+/// consecutive points of one approach direction (a precision grid's retract
+/// variants) share one placement and approach (GraspSimulator::
+/// SimulateRetracts), whose compute time they share evenly.
+std::vector<database::GraspRecord> EvaluateGridPoints(const BuildPlan& plan, const Sweep& sweep,
+                                                      const std::vector<int>& indices);
+
 }  // namespace graspx::experience::internal

@@ -9,9 +9,19 @@ std::optional<ChunkResult> EvaluateChunk(const BuildPlan& plan, const Chunk& chu
   const Sweep& sweep = plan.sweeps.at(chunk.sweep);
   ChunkResult result{chunk.id, {}};
   result.records.reserve(chunk.indices.size());
-  for (int index : chunk.indices) {
+  // One approach direction (its retract variants) at a time.
+  const int n_retract = sweep.grid.n_retract;
+  for (std::size_t begin = 0; begin < chunk.indices.size();) {
     if (queue.stopped()) return std::nullopt;
-    result.records.push_back(EvaluateGridPoint(plan, sweep, index));
+    std::size_t end = begin + 1;
+    while (end < chunk.indices.size() &&
+           chunk.indices[end] / n_retract == chunk.indices[begin] / n_retract) {
+      ++end;
+    }
+    const std::vector<int> run(chunk.indices.begin() + static_cast<long>(begin),
+                               chunk.indices.begin() + static_cast<long>(end));
+    for (auto& r : EvaluateGridPoints(plan, sweep, run)) result.records.push_back(std::move(r));
+    begin = end;
   }
   return result;
 }

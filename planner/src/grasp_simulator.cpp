@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "graspx/hands/kinematics.h"
 #include "sim_model.h"
@@ -136,14 +136,61 @@ GraspOutcome GraspSimulator::Simulate(const hands::GraspType& grasp,
 
 GraspOutcome GraspSimulator::SimulateFrom(const hands::GraspType& grasp,
                                           const Isometry3d& X_OH_start, double retract) const {
+  return SimulateRetracts(grasp, X_OH_start, {retract}).front();
+}
+
+namespace {
+
+/// The outcome's record of the state `s` ending with `status`.
+GraspOutcome Finished(const internal::SimModel& m, const internal::SimState& s, GraspOutcome out,
+                      GraspStatus status) {
+  out.status = status;
+  out.dofs = s.dofs;
+  out.joints = s.q;
+  out.X_OH = s.X_OH;
+  out.table_contact = internal::TouchesTable(m, s);
+  out.distance_queries = s.queries;
+  return out;
+}
+
+/// Closes the hand from `s` (after the approach touched and any retract)
+/// and rates the object contacts.
+GraspOutcome CloseAndRate(const internal::SimModel& m, const hands::GraspType& grasp,
+                          internal::SimState s, GraspOutcome out) {
+  internal::Close(m, grasp, &s);
+  out.contacts = internal::ObjectContacts(m, &s);
+  if (out.contacts.empty()) return Finished(m, s, std::move(out), GraspStatus::kNoContact);
+  std::vector<Contact> contacts;
+  contacts.reserve(out.contacts.size());
+  for (const auto& c : out.contacts) contacts.push_back(c.contact);
+  WrenchSpaceParams params;
+  params.cone_edges = m.options.cone_edges;
+  params.p_OCenter = m.object.mass_properties().p_OScm;
+  params.torque_scale = m.object.max_radius();
+  out.quality =
+      EvaluateGrasp(contacts, params,
+                    grasp.kind == hands::GraspType::Kind::kPrecision ? m.options.precision_metrics
+                                                                     : m.options.power_metrics);
+  const GraspStatus status =
+      out.quality.force_closure ? GraspStatus::kForceClosure : GraspStatus::kNoForceClosure;
+  return Finished(m, s, std::move(out), status);
+}
+
+}  // namespace
+
+std::vector<GraspOutcome> GraspSimulator::SimulateRetracts(
+    const hands::GraspType& grasp, const Isometry3d& X_OH_start,
+    const std::vector<double>& retracts) const {
   const auto& m = *data_;
   const auto& hand = m.hand;
   if (grasp.preshape.size() != hand.num_dofs() || grasp.closing_speed.size() != hand.num_dofs()) {
     throw std::invalid_argument("grasp type '" + grasp.name + "' does not fit hand '" +
                                 hand.name() + "'");
   }
-  if (!std::isfinite(retract) || retract < 0) {
-    throw std::invalid_argument("retract distance must be finite and >= 0");
+  for (double retract : retracts) {
+    if (!std::isfinite(retract) || retract < 0) {
+      throw std::invalid_argument("retract distance must be finite and >= 0");
+    }
   }
   if (!X_OH_start.matrix().allFinite()) throw std::invalid_argument("hand pose must be finite");
 
@@ -154,60 +201,45 @@ GraspOutcome GraspSimulator::SimulateFrom(const hands::GraspType& grasp,
   s.Update(m);
   GraspOutcome out;
   out.X_OH_pregrasp = X_OH_start;
-  auto finish = [&](GraspStatus status) {
-    out.status = status;
-    out.dofs = s.dofs;
-    out.joints = s.q;
-    out.X_OH = s.X_OH;
-    out.table_contact = internal::TouchesTable(m, s);
-    out.distance_queries = s.queries;
-    return out;
+  // Before the first contact nothing depends on the retract distance.
+  auto all = [&](GraspStatus status) {
+    return std::vector<GraspOutcome>(retracts.size(), Finished(m, s, out, status));
   };
 
   // Placement. The wrist may not come from below the table plane (1e-5:
   // theta typed as 1.5708 for pi/2 still counts as horizontal).
   const Vector3d dir_O = (X_OH_start * hand.X_HP()).linear().col(2);
-  if (m.options.table && dir_O.z() > 1e-5) return finish(GraspStatus::kUnreachable);
-  if (internal::TouchesTable(m, s)) return finish(GraspStatus::kTableCollision);
+  if (m.options.table && dir_O.z() > 1e-5) return all(GraspStatus::kUnreachable);
+  if (internal::TouchesTable(m, s)) return all(GraspStatus::kTableCollision);
 
   // Approach until the first contact.
   switch (internal::Approach(m, dir_O, ApproachTravelLimit(grasp, X_OH_start), &s,
                              &out.approach_travel)) {
     case internal::ApproachEnd::kInside:
-      return finish(GraspStatus::kInitialCollision);
+      return all(GraspStatus::kInitialCollision);
     case internal::ApproachEnd::kTable:
-      return finish(GraspStatus::kTableCollision);
+      return all(GraspStatus::kTableCollision);
     case internal::ApproachEnd::kPassed:
-      return finish(GraspStatus::kNoContact);
+      return all(GraspStatus::kNoContact);
     case internal::ApproachEnd::kTouched:
       break;
   }
 
-  // Precision grasps back off by the retract distance (away from the
-  // object and, since the approach never points upwards, from the table).
-  if (grasp.kind == hands::GraspType::Kind::kPrecision && retract > 0) {
-    s.X_OH.translation() -= retract * dir_O;
-    out.approach_travel -= retract;
-    s.Update(m);
+  std::vector<GraspOutcome> outcomes;
+  outcomes.reserve(retracts.size());
+  for (double retract : retracts) {
+    internal::SimState from = s;
+    GraspOutcome o = out;
+    // Precision grasps back off by the retract distance (away from the
+    // object and, since the approach never points upwards, from the table).
+    if (grasp.kind == hands::GraspType::Kind::kPrecision && retract > 0) {
+      from.X_OH.translation() -= retract * dir_O;
+      o.approach_travel -= retract;
+      from.Update(m);
+    }
+    outcomes.push_back(CloseAndRate(m, grasp, std::move(from), std::move(o)));
   }
-
-  internal::Close(m, grasp, &s);
-
-  out.contacts = internal::ObjectContacts(m, &s);
-  if (out.contacts.empty()) return finish(GraspStatus::kNoContact);
-  std::vector<Contact> contacts;
-  contacts.reserve(out.contacts.size());
-  for (const auto& c : out.contacts) contacts.push_back(c.contact);
-  WrenchSpaceParams params;
-  params.cone_edges = m.options.cone_edges;
-  params.p_OCenter = m.object.mass_properties().p_OScm;
-  params.torque_scale = m.object.max_radius();
-  out.quality = EvaluateGrasp(contacts, params,
-                              grasp.kind == hands::GraspType::Kind::kPrecision
-                                  ? m.options.precision_metrics
-                                  : m.options.power_metrics);
-  return finish(out.quality.force_closure ? GraspStatus::kForceClosure
-                                          : GraspStatus::kNoForceClosure);
+  return outcomes;
 }
 
 }  // namespace graspx::planner

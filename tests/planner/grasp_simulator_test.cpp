@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "../test_util.h"
 #include "graspx/hands/kinematics.h"
@@ -236,6 +239,48 @@ TEST_F(BarrettSimulation, PrecisionGraspRetractsBeforeClosing) {
   EXPECT_NEAR(a.X_OH.translation().z() - b.X_OH.translation().z(), -0.025, 1e-9);
 }
 
+// A precision sweep's retract variants share their placement and approach:
+// SimulateRetracts gives the separate SimulateFrom outcomes bit for bit, for
+// approaches that touch, pass or start below the table alike.
+TEST_F(BarrettSimulation, RetractVariantsSharingTheirApproachAreTheSeparateSimulations) {
+  const objects::Object can = MakeObject(
+      {geometry::Cylinder(0.04, 0.10, Isometry3d(Eigen::Translation3d(0, 0, 0.05)))}, "can");
+  const GraspSimulator sim(can, barrett);
+  const std::vector<double> retracts = {0.0, 0.005, 0.01, 0.02, 0.03, 0.01};
+  std::map<GraspStatus, int> seen;
+  for (const std::string type : {"precision_disc", "two_finger_thumb", "wrap"}) {
+    const hands::GraspType& grasp = barrett.FindGraspType(type);
+    for (const Approach& a : ApproachGrid::Parse("3x4x2", false).All()) {
+      SCOPED_TRACE(type + " " + std::to_string(a.theta) + " " + std::to_string(a.phi));
+      const Isometry3d X = sim.PregraspPose(grasp, a);
+      const std::vector<GraspOutcome> shared = sim.SimulateRetracts(grasp, X, retracts);
+      ASSERT_EQ(shared.size(), retracts.size());
+      for (std::size_t i = 0; i < retracts.size(); ++i) {
+        const GraspOutcome one = sim.SimulateFrom(grasp, X, retracts[i]);
+        ++seen[one.status];
+        EXPECT_EQ(shared[i].status, one.status);
+        EXPECT_EQ(shared[i].quality.epsilon_l1, one.quality.epsilon_l1);
+        EXPECT_EQ(shared[i].quality.volume_l1, one.quality.volume_l1);
+        EXPECT_EQ(shared[i].approach_travel, one.approach_travel);
+        EXPECT_EQ(shared[i].distance_queries, one.distance_queries);
+        EXPECT_TRUE(shared[i].X_OH.isApprox(one.X_OH, 0.0));
+        EXPECT_EQ(shared[i].joints, one.joints);
+        ASSERT_EQ(shared[i].contacts.size(), one.contacts.size());
+        for (std::size_t c = 0; c < one.contacts.size(); ++c) {
+          EXPECT_EQ(shared[i].contacts[c].link, one.contacts[c].link);
+          EXPECT_EQ(shared[i].contacts[c].contact.p_OC, one.contacts[c].contact.p_OC);
+          EXPECT_EQ(shared[i].contacts[c].contact.n_OC, one.contacts[c].contact.n_OC);
+        }
+      }
+    }
+  }
+  // The table covers grasps that close, approaches from below and misses.
+  EXPECT_GT(seen[GraspStatus::kUnreachable], 0);
+  EXPECT_GT(seen[GraspStatus::kForceClosure] + seen[GraspStatus::kNoForceClosure], 0);
+  EXPECT_THROW(sim.SimulateRetracts(barrett.FindGraspType("wrap"), Isometry3d::Identity(), {-0.01}),
+               std::invalid_argument);
+}
+
 TEST_F(BarrettSimulation, ResultsAreIdenticalAcrossThreads) {
   const objects::Object can = MakeObject(
       {geometry::Cylinder(0.035, 0.20, Isometry3d(Eigen::Translation3d(0, 0, 0.10)))}, "can");
@@ -266,9 +311,9 @@ TEST_F(BarrettSimulation, ResultsAreIdenticalAcrossThreads) {
 // meets the table while closing stops there, the others close on the object,
 // and the grasp is rated on the object contacts (not discarded).
 TEST_F(BarrettSimulation, AFingerStopsOnTheTableWhileTheOthersClose) {
-  const objects::Object low = MakeObject(
-      {geometry::Box(0.07, 0.14, 0.06, Isometry3d(Eigen::Translation3d(0, 0, 0.03)))}, "low",
-      "cardboard");
+  const objects::Object low =
+      MakeObject({geometry::Box(0.07, 0.14, 0.06, Isometry3d(Eigen::Translation3d(0, 0, 0.03)))},
+                 "low", "cardboard");
   const GraspSimulator sim(low, barrett);
   const double tol = sim.options().contact_tolerance;
   int on_table = 0;
@@ -335,11 +380,11 @@ TEST_F(BarrettSimulation, APalmFlatOnAFaceGivesTheCornersOfTheOverlap) {
 // there. A rod under the palm blocks F3 only; F1 and F2 curl on past it
 // until they meet the hand, below their joint limit.
 TEST_F(BarrettSimulation, SelfCollisionStopsAFinger) {
-  const objects::Object rod = MakeObject(
-      {geometry::Cylinder(0.004, 0.30,
-                          Isometry3d(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX())) *
-                              Eigen::Translation3d(0, 0, 0))},
-      "rod");
+  const objects::Object rod =
+      MakeObject({geometry::Cylinder(0.004, 0.30,
+                                     Isometry3d(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX())) *
+                                         Eigen::Translation3d(0, 0, 0))},
+                 "rod");
   SimulationOptions options;
   options.table = false;
   const GraspSimulator sim(rod, barrett, options);
@@ -376,13 +421,13 @@ TEST(GraspSimulatorBuiltins, OutcomesAreStableUnderTinyPerturbationsOfThePose) {
         continue;
       Isometry3d Y = X;
       Y.translation() += Vector3d(1e-13, -1e-13, 1e-13);
-      Y.linear() = Eigen::Quaterniond(
-                       Eigen::Quaterniond(X.linear()).coeffs() + Eigen::Vector4d::Constant(1e-15))
+      Y.linear() = Eigen::Quaterniond(Eigen::Quaterniond(X.linear()).coeffs() +
+                                      Eigen::Vector4d::Constant(1e-15))
                        .normalized()
                        .toRotationMatrix();
       const GraspOutcome again = sim.SimulateFrom(g, Y, 0.0);
-      EXPECT_EQ(out.status, again.status) << hand_name << " " << a.theta << " " << a.phi << " "
-                                          << a.psi;
+      EXPECT_EQ(out.status, again.status)
+          << hand_name << " " << a.theta << " " << a.phi << " " << a.psi;
       EXPECT_NEAR(out.quality.epsilon_l1, again.quality.epsilon_l1, 1e-6);
     }
   }
@@ -420,8 +465,7 @@ TEST(GraspSimulatorBuiltins, LinkContactsAtTheFinalPosesAreTheGraspsContacts) {
   EXPECT_GT(checked, 10);
   EXPECT_THROW(sim.LinkContacts(-1, Isometry3d::Identity(), 1e-4), std::out_of_range);
   EXPECT_THROW(sim.LinkContacts(0, Isometry3d::Identity(), 0.0), std::invalid_argument);
-  EXPECT_THROW(sim.LinkObjectDistance(hand.num_links(), Isometry3d::Identity()),
-               std::out_of_range);
+  EXPECT_THROW(sim.LinkObjectDistance(hand.num_links(), Isometry3d::Identity()), std::out_of_range);
 }
 
 TEST(GraspSimulatorBuiltins, EveryHandAndGraspTypeRunsOnEveryBuiltinObject) {

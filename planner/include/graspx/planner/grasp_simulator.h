@@ -45,8 +45,9 @@ enum class GraspStatus {
   kForceClosure,    ///< contacts with force closure
   kNoForceClosure,  ///< contacts, but no force closure
   kNoContact,  ///< the hand passed the object without touching it, or no contacts after closing
-  kTableCollision,    ///< the hand meets the table before the object (at the pre-grasp pose or along the approach)
-  kUnreachable,       ///< approach from below the table plane (wrist constraint, see docs)
+  kTableCollision,  ///< the hand meets the table before the object (at the pre-grasp pose or along
+                    ///< the approach)
+  kUnreachable,     ///< approach from below the table plane (wrist constraint, see docs)
   kInitialCollision,  ///< the preshaped hand already intersects the object at the pre-grasp pose
 };
 /// "force_closure", "no_force_closure", "no_contact", "table_collision",
@@ -140,6 +141,14 @@ class GraspSimulator {
   /// @throws std::invalid_argument for a non-finite pose or negative retract.
   GraspOutcome SimulateFrom(const hands::GraspType& grasp_type, const Eigen::Isometry3d& X_OH_start,
                             double retract) const;
+  /// SimulateFrom at each retract distance (m) of `retracts`, in order, with
+  /// the placement and the approach, which do not depend on the retract,
+  /// done once: the outcomes are those of the separate calls, bit for bit
+  /// (a precision sweep's retract variants share their approach direction).
+  /// @throws std::invalid_argument as SimulateFrom.
+  std::vector<GraspOutcome> SimulateRetracts(const hands::GraspType& grasp_type,
+                                             const Eigen::Isometry3d& X_OH_start,
+                                             const std::vector<double>& retracts) const;
 
   /// The pre-grasp pose X_OH of an approach: the palm faces the approach
   /// centre from the standoff at which the preshaped hand clears the object's
