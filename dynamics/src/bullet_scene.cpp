@@ -444,6 +444,13 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
       c = X_HL[b == 0 ? 0 : hand.joint(body_joint[b]).child_link].translation();
       I = 1e-8 * Matrix3d::Identity();
     }
+    if (b > 0 && params.joint_armature > 0) {
+      // The reflected rotor inertia about the joint axis (the child link
+      // frame is the joint frame rotated about it: same axis).
+      const hands::Joint& jt = hand.joint(body_joint[b]);
+      const Vector3d a_H = X_HL[jt.child_link].linear() * jt.axis_J.normalized();
+      I += params.joint_armature * a_H * a_H.transpose();
+    }
     MassFrame mf = PrincipalFrame(mass, c, I);
     if (b == 0) mf.X_FB = Isometry3d::Identity();
     hb.X_HB0 = mf.X_FB;

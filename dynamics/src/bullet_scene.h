@@ -62,6 +62,7 @@ struct SceneParams {
   double joint_erp = 0.2;
   bool split_impulse = false;
   double warm_starting = 0.85;
+  double joint_armature = 0.0;
   /// The hand link pairs that collide with each other (the kinematic
   /// simulator's, planner::GraspSimulator::SelfCollisionPairs), except those
   /// that already penetrate at the preshape; empty: none do.

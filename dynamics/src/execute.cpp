@@ -54,6 +54,8 @@ void CheckOptions(const DynamicOptions& opt) {
   check(opt.contact_erp >= 0 && opt.contact_erp <= 1, "contact_erp (must be in [0, 1])");
   check(opt.joint_erp >= 0 && opt.joint_erp <= 1, "joint_erp (must be in [0, 1])");
   check(opt.warm_starting >= 0 && opt.warm_starting <= 1, "warm_starting (must be in [0, 1])");
+  check(opt.joint_armature >= 0 && opt.joint_armature <= 1e-2,
+        "joint_armature (must be in [0, 0.01] kg m^2)");
   check(opt.cone_edges >= 3 && opt.cone_edges <= 64, "cone_edges");
   check(opt.judgement_tolerance >= 0 && opt.judgement_tolerance <= 0.01, "judgement_tolerance");
 }
@@ -86,6 +88,7 @@ SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptio
   p.joint_erp = opt.joint_erp;
   p.split_impulse = opt.split_impulse;
   p.warm_starting = opt.warm_starting;
+  p.joint_armature = opt.joint_armature;
   if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
   p.drive_all_dofs = opt.drive_all_dofs;
   p.cull_pairs = opt.cull_pairs;

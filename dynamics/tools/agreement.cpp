@@ -119,6 +119,8 @@ bool ParseSolverFlag(int argc, char** argv, int* i, dynamics::DynamicOptions* op
     opt->split_impulse = true;
   } else if (a == "--warm-starting" && value) {
     opt->warm_starting = std::atof(argv[++*i]);
+  } else if (a == "--armature" && value) {
+    opt->joint_armature = std::atof(argv[++*i]);
   } else {
     return false;
   }
@@ -161,7 +163,7 @@ int main(int argc, char** argv) {
                  "[--tolerance M] [--no-thumb] [--link-force] [--drive-all] [--kp K] [--ramp S] "
                  "[--force N] [--regions-only] [--iterations N] [--step S] "
                  "[--friction-directions 1|2] [--contact-erp E] "
-                 "[--joint-erp E] [--split-impulse] [--warm-starting F]\n",
+                 "[--joint-erp E] [--split-impulse] [--warm-starting F] [--armature I]\n",
                  argv[0]);
     return 2;
   }

@@ -313,6 +313,8 @@ TEST(ExecuteGrasp, SolverSettingsAreValidatedAndTakeEffect) {
       {"warm_starting", [](DynamicOptions* o) { o->warm_starting = std::nan(""); },
        [](DynamicOptions* o) { o->warm_starting = 1.0; }},
       {"split_impulse", nullptr, [](DynamicOptions* o) { o->split_impulse = true; }},
+      {"joint_armature", [](DynamicOptions* o) { o->joint_armature = -1e-6; },
+       [](DynamicOptions* o) { o->joint_armature = 1e-4; }},
   };
   const auto& g = F().hand.FindGraspType("wrap");
   const auto X = F().Pregrasp("wrap", M_PI / 2, kWrapPhi, 0);

@@ -97,6 +97,12 @@ struct DynamicOptions {
   /// Fraction of the previous step's impulses the solver starts from, in
   /// [0, 1]; 0.85 (Bullet's).
   double warm_starting = 0.85;
+  /// Armature (kg m^2, >= 0, at most 1e-2): the reflected inertia of a
+  /// joint's motor and gears about its axis, added to the inertia of the
+  /// body the joint moves (a real finger's drive is much heavier in
+  /// rotation than the link; it also evens out the mass ratios the solver
+  /// sees). 0 (default): the URDF links only.
+  double joint_armature = 0.0;
   /// Bullet's narrow phase (GJK, EPA) skips the shape pairs that cannot
   /// make a contact point: hand links that do not collide with each other,
   /// shapes whose bounds are farther apart than the contact distance. The
