@@ -133,6 +133,8 @@ pid_t FindRank(int rank, const std::string& marker) {
 // A worker rank dies mid-build: it is stopped once rank 0 has stored rows (so
 // the chunks it holds are certainly missing) and then SIGKILLed. mpirun ends
 // the job; rank 0 stops on its SIGTERM, leaves whole batches and says so.
+// The grid (2304 points, about 2 s on two ranks) is large enough that rank 1
+// still holds chunks when the test's polling first sees stored rows.
 TEST(BuildMpi, KilledWorkerRankEndsTheJobAndTheRerunCompletesWithoutDuplicates) {
   if (!HaveMpirun())
     GTEST_SKIP() << "no mpirun, or graspx built without MPI: the MPI build is not tested";
@@ -140,8 +142,8 @@ TEST(BuildMpi, KilledWorkerRankEndsTheJobAndTheRerunCompletesWithoutDuplicates) 
   const fs::path db = dir / "kill.db";
   const std::string build =
       " build --object mug --model primitive --hand robonaut --grasp four_finger_thumb --grid "
-      "5x8x4x3 --threads 1 --chunk 4 --batch 8 --quiet";
-  const long long points = 5 * 8 * 4 * 3;
+      "8x16x6x3 --threads 1 --chunk 4 --batch 8 --quiet";
+  const long long points = 8 * 16 * 6 * 3;
   const pid_t mpirun = fork();
   ASSERT_GE(mpirun, 0);
   if (mpirun == 0) {
