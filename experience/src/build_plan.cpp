@@ -168,9 +168,12 @@ std::vector<database::GraspRecord> EvaluateGridPoints(const BuildPlan& plan, con
     }
     const std::vector<planner::GraspOutcome> outs = job.simulator->SimulateRetracts(
         sweep.grasp, job.simulator->PregraspPose(sweep.grasp, approaches.front()), retracts);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-        static_cast<double>(end - begin);
+    // Whole nanoseconds per row, so that the database stores them as an
+    // integer (experience_db.cpp, SimNanoseconds) as it does a single row's.
+    const long long ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+            .count();
+    const double seconds = static_cast<double>(ns / static_cast<long long>(end - begin)) / 1e9;
     for (std::size_t i = 0; i < outs.size(); ++i) {
       records.push_back(ToRecord(outs[i], approaches[i], job.object, job.hand, sweep.grasp.name,
                                  plan.mode, seconds));

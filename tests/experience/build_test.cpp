@@ -148,6 +148,22 @@ TEST(Build, StopRequestEndsBetweenChunksAndTheRerunCompletes) {
   ExpectSameRows(Rows(dir / "stop.db"), Rows(dir / "clean.db"));
 }
 
+// The retract variants of a precision direction share one approach and its
+// compute time, in whole nanoseconds (stored as an integer, as a single
+// row's steady_clock time is).
+TEST(Build, SharedComputeTimesAreWholeNanoseconds) {
+  ScratchDir dir;
+  BuildRequest r = SmallBuild(dir / "precision.db");
+  r.jobs = {{"bottle", "primitive", "m", "barrett", "precision_disc", "3x4x2x4"}};
+  RunBuild(r);
+  const auto rows = Rows(dir / "precision.db");
+  ASSERT_EQ(rows.size(), 3u * 4 * 2 * 4);
+  for (const auto& row : rows) {
+    EXPECT_GT(row.sim_seconds, 0.0);
+    EXPECT_EQ(static_cast<double>(std::llround(row.sim_seconds * 1e9)) / 1e9, row.sim_seconds);
+  }
+}
+
 /// An open box (no top), 60 x 60 x 80 mm: its load warns.
 std::string OpenBoxObj() {
   std::string s;
