@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 
@@ -142,43 +143,40 @@ database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& swee
   return r;
 }
 
-std::vector<database::GraspRecord> EvaluateGridPoints(const BuildPlan& plan, const Sweep& sweep,
-                                                      const std::vector<int>& indices) {
+std::vector<database::GraspRecord> EvaluateDirection(const BuildPlan& plan, const Sweep& sweep,
+                                                     const std::vector<int>& indices) {
+  const int n_retract = sweep.grid.n_retract;
+  for (int index : indices) {
+    if (index / n_retract != indices.front() / n_retract) {
+      throw std::invalid_argument("EvaluateDirection: grid points of different directions");
+    }
+  }
   std::vector<database::GraspRecord> records;
   records.reserve(indices.size());
+  if (indices.empty()) return records;
   if (plan.dynamic) {
     for (int index : indices) records.push_back(EvaluateGridPoint(plan, sweep, index));
     return records;
   }
   const PlanJob& job = plan.job(sweep);
-  const int n_retract = sweep.grid.n_retract;
-  for (std::size_t begin = 0; begin < indices.size();) {
-    // The run of consecutive retract variants of one direction.
-    std::size_t end = begin + 1;
-    while (end < indices.size() && indices[end] == indices[end - 1] + 1 &&
-           indices[end] / n_retract == indices[begin] / n_retract) {
-      ++end;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<planner::Approach> approaches;
-    std::vector<double> retracts;
-    for (std::size_t i = begin; i < end; ++i) {
-      approaches.push_back(sweep.grid.at(indices[i]));
-      retracts.push_back(approaches.back().retract);
-    }
-    const std::vector<planner::GraspOutcome> outs = job.simulator->SimulateRetracts(
-        sweep.grasp, job.simulator->PregraspPose(sweep.grasp, approaches.front()), retracts);
-    // Whole nanoseconds per row, so that the database stores them as an
-    // integer (experience_db.cpp, SimNanoseconds) as it does a single row's.
-    const long long ns =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
-            .count();
-    const double seconds = static_cast<double>(ns / static_cast<long long>(end - begin)) / 1e9;
-    for (std::size_t i = 0; i < outs.size(); ++i) {
-      records.push_back(ToRecord(outs[i], approaches[i], job.object, job.hand, sweep.grasp.name,
-                                 plan.mode, seconds));
-    }
-    begin = end;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<planner::Approach> approaches;
+  std::vector<double> retracts;
+  for (int index : indices) {
+    approaches.push_back(sweep.grid.at(index));
+    retracts.push_back(approaches.back().retract);
+  }
+  const std::vector<planner::GraspOutcome> outs = job.simulator->SimulateRetracts(
+      sweep.grasp, job.simulator->PregraspPose(sweep.grasp, approaches.front()), retracts);
+  // Whole nanoseconds per row, so that the database stores them as an
+  // integer (experience_db.cpp, SimNanoseconds) as it does a single row's.
+  const long long ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+          .count();
+  const double seconds = static_cast<double>(ns / static_cast<long long>(indices.size())) / 1e9;
+  for (std::size_t i = 0; i < outs.size(); ++i) {
+    records.push_back(ToRecord(outs[i], approaches[i], job.object, job.hand, sweep.grasp.name,
+                               plan.mode, seconds));
   }
   return records;
 }

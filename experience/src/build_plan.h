@@ -64,12 +64,13 @@ std::string HandHash(const hands::HandModel& hand);
 /// its database record.
 database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& sweep, int index);
 
-/// The records of grid points `indices` of `sweep`, in order: those of
-/// EvaluateGridPoint, bit for bit, except that in a kinematic plan the
-/// consecutive points of one approach direction (a precision grid's retract
-/// variants) share one placement and approach (GraspSimulator::
-/// SimulateRetracts), whose compute time they share evenly.
-std::vector<database::GraspRecord> EvaluateGridPoints(const BuildPlan& plan, const Sweep& sweep,
-                                                      const std::vector<int>& indices);
+/// The records of grid points `indices` of `sweep`, in order, all of one
+/// approach direction (a precision grid's retract variants): those of
+/// EvaluateGridPoint, bit for bit, except that in a kinematic plan they share
+/// one placement and approach (GraspSimulator::SimulateRetracts), whose
+/// compute time they share evenly.
+/// @throws std::invalid_argument when the points are of different directions.
+std::vector<database::GraspRecord> EvaluateDirection(const BuildPlan& plan, const Sweep& sweep,
+                                                     const std::vector<int>& indices);
 
 }  // namespace graspx::experience::internal

@@ -20,7 +20,7 @@ std::optional<ChunkResult> EvaluateChunk(const BuildPlan& plan, const Chunk& chu
     }
     const std::vector<int> run(chunk.indices.begin() + static_cast<long>(begin),
                                chunk.indices.begin() + static_cast<long>(end));
-    for (auto& r : EvaluateGridPoints(plan, sweep, run)) result.records.push_back(std::move(r));
+    for (auto& r : EvaluateDirection(plan, sweep, run)) result.records.push_back(std::move(r));
     begin = end;
   }
   return result;

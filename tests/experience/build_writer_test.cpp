@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 #include <thread>
 
 #include "../../experience/src/build_metadata.h"
@@ -125,6 +127,32 @@ TEST(EvaluateChunk, GivesARecordPerPointOrNothingOnceTheQueueStops) {
   }
   queue.Stop();
   EXPECT_FALSE(EvaluateChunk(plan, chunk, queue).has_value());
+}
+
+// A precision direction's retract variants (here 2 of its 3, not adjacent)
+// share one approach and give EvaluateGridPoint's outcomes; points of two
+// directions are refused.
+TEST(EvaluateDirection, SharesTheApproachOfOneDirectionOnly) {
+  BuildRequest request;
+  request.jobs = {{"bottle", "primitive", "m", "barrett", "precision_disc", "3x4x2x3"}};
+  const BuildPlan plan = ResolvePlan(request, {});
+  const Sweep& sweep = plan.sweeps[0];
+  for (int direction = 0; direction < sweep.grid.size() / 3; ++direction) {
+    const std::vector<int> points = {3 * direction, 3 * direction + 2};
+    const std::vector<database::GraspRecord> shared = EvaluateDirection(plan, sweep, points);
+    ASSERT_EQ(shared.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const database::GraspRecord one = EvaluateGridPoint(plan, sweep, points[i]);
+      EXPECT_EQ(shared[i].key, one.key);
+      EXPECT_EQ(shared[i].status, one.status);
+      EXPECT_TRUE(shared[i].epsilon_l1 == one.epsilon_l1 ||
+                  (std::isnan(shared[i].epsilon_l1) && std::isnan(one.epsilon_l1)));
+      EXPECT_TRUE(shared[i].X_OH.matrix() == one.X_OH.matrix());
+      EXPECT_EQ(shared[i].joints, one.joints);
+    }
+  }
+  EXPECT_THROW(EvaluateDirection(plan, sweep, {2, 3}), std::invalid_argument);
+  EXPECT_TRUE(EvaluateDirection(plan, sweep, {}).empty());
 }
 
 TEST(OrderedWriter, WritesChunksInIdOrderWhateverTheArrivalOrder) {
