@@ -11,6 +11,7 @@
 #include <atomic>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "graspx/hands/library.h"
 #include "graspx/objects/library.h"
@@ -30,7 +31,13 @@ void Sweep(benchmark::State& state, const objects::Object& object, const std::st
   planner::SimulationOptions options;
   options.power_metrics = planner::Metrics::kEpsilon;  // as `graspx build --metrics auto`
   const planner::GraspSimulator sim(object, hand, options);
-  const auto approaches = planner::ApproachGrid::Default(precision).All();
+  const planner::ApproachGrid grid = planner::ApproachGrid::Default(precision);
+  const auto approaches = grid.All();
+  // As `graspx build` runs it: one approach direction (a precision grid's
+  // retract variants, consecutive in grid order) at a time.
+  std::vector<double> retracts;
+  for (int r = 0; r < grid.n_retract; ++r) retracts.push_back(approaches[r].retract);
+  const std::size_t directions = approaches.size() / retracts.size();
   int force_closure = 0;
   for (auto _ : state) {
     std::atomic<std::size_t> next{0};
@@ -38,10 +45,13 @@ void Sweep(benchmark::State& state, const objects::Object& object, const std::st
     auto work = [&] {
       double sum = 0;
       int local_fc = 0;
-      for (std::size_t i = next++; i < approaches.size(); i = next++) {
-        const planner::GraspOutcome out = sim.Simulate(grasp, approaches[i]);
-        sum += out.quality.epsilon_l1;
-        local_fc += out.status == planner::GraspStatus::kForceClosure;
+      for (std::size_t i = next++; i < directions; i = next++) {
+        const planner::Approach& a = approaches[i * retracts.size()];
+        for (const planner::GraspOutcome& out :
+             sim.SimulateRetracts(grasp, sim.PregraspPose(grasp, a), retracts)) {
+          sum += out.quality.epsilon_l1;
+          local_fc += out.status == planner::GraspStatus::kForceClosure;
+        }
       }
       g_sink = g_sink + sum;
       fc += local_fc;
