@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   graspx::fuzz::ExpectCleanError([&] {
     const auto doc = graspx::core::JsonDocument::Parse(text, "input.scene.json");
-    const graspx::experience::SceneFile scene = graspx::experience::ReadScene(doc, box.parent_path());
+    const graspx::experience::SceneFile scene =
+        graspx::experience::ReadScene(doc, box.parent_path());
     const graspx::planner::SceneChecker checker(scene.scene, hand);
   });
   return 0;

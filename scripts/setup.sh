@@ -21,6 +21,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-pytest python3-numpy
+  clang libclang-rt-14-dev clang-format  # the fuzz (libFuzzer) and format CI stages
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -283,8 +283,7 @@ std::vector<Vector2d> PolygonPolygon(const Flat& a, const Flat& b, double gap) {
     region = ClipPolygon(region, [&](const Vector2d& x) { return Cross(e, x - p); });
   }
   if (region.empty()) return region;
-  return ClipPolygon(region,
-                     [&](const Vector2d& x) { return gap - (a.height(x) - b.height(x)); });
+  return ClipPolygon(region, [&](const Vector2d& x) { return gap - (a.height(x) - b.height(x)); });
 }
 
 /// A segment and a polygon (either above the other); the region's uv points.
@@ -293,15 +292,17 @@ std::vector<Vector2d> SegmentPolygon(const Flat& seg, const Flat& poly, bool seg
   double t0 = 0, t1 = 1;
   for (std::size_t i = 0; i < poly.uv.size() && t0 <= t1; ++i) {
     const Vector2d p = poly.uv[i], e = poly.uv[(i + 1) % poly.uv.size()] - p;
-    ClipSegment(seg, [&](const Vector2d& x) { return Cross(e, x - p); }, &t0, &t1);
+    ClipSegment(
+        seg, [&](const Vector2d& x) { return Cross(e, x - p); }, &t0, &t1);
   }
   if (t0 <= t1) {
-    ClipSegment(seg,
-                [&](const Vector2d& x) {
-                  const double up = SegmentHeightAt(seg, x) - poly.height(x);
-                  return gap - (seg_above ? up : -up);
-                },
-                &t0, &t1);
+    ClipSegment(
+        seg,
+        [&](const Vector2d& x) {
+          const double up = SegmentHeightAt(seg, x) - poly.height(x);
+          return gap - (seg_above ? up : -up);
+        },
+        &t0, &t1);
   }
   if (t0 > t1) return {};
   const Vector2d d = seg.uv[1] - seg.uv[0];
@@ -322,9 +323,9 @@ std::vector<Vector2d> SegmentSegment(const Flat& a, const Flat& b, double gap, d
       std::min(db.norm(), std::max((a.uv[0] - b.uv[0]).dot(ub), (a.uv[1] - b.uv[0]).dot(ub)));
   if (s0 > s1) return {};
   double t0 = s0 / db.norm(), t1 = s1 / db.norm();
-  ClipSegment(b,
-              [&](const Vector2d& x) { return gap - (SegmentHeightAt(a, x) - SegmentHeightAt(b, x)); },
-              &t0, &t1);
+  ClipSegment(
+      b, [&](const Vector2d& x) { return gap - (SegmentHeightAt(a, x) - SegmentHeightAt(b, x)); },
+      &t0, &t1);
   if (t0 > t1) return {};
   return {b.uv[0] + t0 * db, b.uv[0] + t1 * db};
 }
@@ -346,8 +347,8 @@ SurfaceFeature FeatureAt(const Shape& shape, const Vector3d& p_F, const Vector3d
 }
 
 std::vector<Vector3d> ContactRegion(const SurfaceFeature& a, const SurfaceFeature& b,
-                                    const Vector3d& p_b, const Vector3d& n_b,
-                                    double gap_tolerance, double merge_distance) {
+                                    const Vector3d& p_b, const Vector3d& n_b, double gap_tolerance,
+                                    double merge_distance) {
   using Kind = SurfaceFeature::Kind;
   const std::vector<Vector3d> single = {p_b};
   if (a.kind == Kind::kPoint || b.kind == Kind::kPoint) return single;

@@ -15,7 +15,8 @@ using nlohmann::json;
 
 // A side wrap of the rice box (approach (pi/2, 10 * 2 pi / 17, 0)).
 const char* kWrap =
-    "simulate --object rice_box --hand barrett --grasp wrap --approach 1.5707963,3.69599135716446,0 --dynamic";
+    "simulate --object rice_box --hand barrett --grasp wrap --approach "
+    "1.5707963,3.69599135716446,0 --dynamic";
 
 TEST(DynamicsCli, SimulateDynamicJsonHasTheInterfaceFields) {
   ScratchDir dir;

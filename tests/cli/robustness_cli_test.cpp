@@ -287,7 +287,8 @@ TEST_F(RobustnessCli, BadInputExitsTwoNamingTheValue) {
       {"--db " + db_ + " --object bottle --model full" + common, "no stored"},
       {"--db " + db_ + " --object mug --model primitive" + common, "mug"},
       // The Robonaut hand has no stored orange grasps (only the Barrett's).
-      {"--db " + db_ + " --object orange --model primitive --hand robonaut --grasp thumb_wrap --errors 0",
+      {"--db " + db_ +
+           " --object orange --model primitive --hand robonaut --grasp thumb_wrap --errors 0",
        "no stored"},
       {"--db " + db_ + " --object rice_box --model primitive" + common + " --lift", "--lift"},
       {"--db " + db_ + " --object rice_box --model primitive" + common +

@@ -17,9 +17,9 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using Kind = SurfaceFeature::Kind;
 
-constexpr double kGap = 1e-4;    // contact tolerance (m)
-constexpr double kSurf = 1e-6;   // how far a witness may be from the surface (m)
-constexpr double kRest = 5e-5;   // the gap at which motion stopped (m)
+constexpr double kGap = 1e-4;   // contact tolerance (m)
+constexpr double kSurf = 1e-6;  // how far a witness may be from the surface (m)
+constexpr double kRest = 5e-5;  // the gap at which motion stopped (m)
 
 Isometry3d Translation(double x, double y, double z) {
   Isometry3d X = Isometry3d::Identity();
@@ -40,7 +40,8 @@ std::vector<Vector3d> RegionOnBoxTop(const Shape& link, const Vector3d& p_link) 
 }
 
 bool Contains(const std::vector<Vector3d>& pts, const Vector3d& p, double tol = 1e-9) {
-  return std::any_of(pts.begin(), pts.end(), [&](const Vector3d& q) { return (q - p).norm() < tol; });
+  return std::any_of(pts.begin(), pts.end(),
+                     [&](const Vector3d& q) { return (q - p).norm() < tol; });
 }
 
 TEST(ContactRegionTest, FlatFaceOnAFaceGivesTheFourCorners) {
@@ -113,10 +114,12 @@ TEST(ContactRegionTest, CurvedOrCrossingContactsStayOnePoint) {
   // A capsule crossing a box edge at right angles: the features are a
   // segment (the capsule) and the box edge, which cross.
   const Shape box = Box(0.2, 0.2, 0.1);
-  Isometry3d Xc = Translation(0.1 + 0.01 * std::sqrt(0.5) + kRest, 0.0, 0.05 + 0.01 * std::sqrt(0.5));
+  Isometry3d Xc =
+      Translation(0.1 + 0.01 * std::sqrt(0.5) + kRest, 0.0, 0.05 + 0.01 * std::sqrt(0.5));
   Xc.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitY()).toRotationMatrix();
   const Vector3d n = Vector3d(1, 0, 1).normalized();
-  const SurfaceFeature a = FeatureAt(Capsule(0.01, 0.06, Xc), Xc.translation() - 0.01 * n, -n, kSurf);
+  const SurfaceFeature a =
+      FeatureAt(Capsule(0.01, 0.06, Xc), Xc.translation() - 0.01 * n, -n, kSurf);
   const SurfaceFeature b = FeatureAt(box, Vector3d(0.1, 0.0, 0.05), n, kSurf);
   EXPECT_EQ(b.kind, Kind::kSegment);
   EXPECT_EQ(ContactRegion(a, b, Vector3d(0.1, 0, 0.05), n, kGap).size(), 1u);
@@ -134,7 +137,8 @@ TEST(ContactRegionTest, PalmDiscOnAFaceAndOnAMugRim) {
   const Shape tube = Tube(0.04, 0.034, 0.075, Translation(0, 0, 0.0375));
   const Vector3d p_rim(0.037, 0.0, 0.075);
   const Shape palm2 = Cylinder(r, 0.08, Translation(0.0, 0.0, 0.075 + kRest + 0.04));
-  const SurfaceFeature a = FeatureAt(palm2, p_rim + Vector3d(0, 0, kRest), -Vector3d::UnitZ(), kSurf);
+  const SurfaceFeature a =
+      FeatureAt(palm2, p_rim + Vector3d(0, 0, kRest), -Vector3d::UnitZ(), kSurf);
   const SurfaceFeature b = FeatureAt(tube, p_rim, Vector3d::UnitZ(), kSurf);
   ASSERT_EQ(b.kind, Kind::kPolygon);
   region = ContactRegion(a, b, p_rim, Vector3d::UnitZ(), kGap);
@@ -150,7 +154,8 @@ TEST(ContactRegionTest, ParallelCapsuleOnACylinderSideGivesTheOverlap) {
   // (cylinder r 32.5 mm, z from 0 to 0.15), axes parallel.
   const Shape bottle = Cylinder(0.0325, 0.15, Translation(0, 0, 0.075));
   const Shape finger = Capsule(0.01, 0.06, Translation(0.0325 + kRest + 0.01, 0.0, 0.05));
-  const SurfaceFeature a = FeatureAt(finger, Vector3d(0.0325 + kRest, 0, 0.05), -Vector3d::UnitX(), kSurf);
+  const SurfaceFeature a =
+      FeatureAt(finger, Vector3d(0.0325 + kRest, 0, 0.05), -Vector3d::UnitX(), kSurf);
   const SurfaceFeature b = FeatureAt(bottle, Vector3d(0.0325, 0, 0.05), Vector3d::UnitX(), kSurf);
   ASSERT_EQ(a.kind, Kind::kSegment);
   ASSERT_EQ(b.kind, Kind::kSegment);
@@ -217,7 +222,8 @@ TEST(ContactRegionTest, MatchesBruteForceSamplingOfTheFaces) {
     X.translation() = Vector3d(shift.x(), shift.y(), 0.05 + kRest - lowest);
     const Shape link = Box(size.x(), size.y(), size.z(), X);
     const Vector3d p_link = X * low_S;
-    if (std::abs(p_link.x()) > 0.1 || std::abs(p_link.y()) > 0.1) continue;  // not touching the face
+    if (std::abs(p_link.x()) > 0.1 || std::abs(p_link.y()) > 0.1)
+      continue;  // not touching the face
     const auto region = RegionOnBoxTop(link, p_link);
     // Brute force: sample the bottom face.
     std::vector<Vector2d> inside;

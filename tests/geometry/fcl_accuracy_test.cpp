@@ -33,8 +33,8 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "graspx/geometry/convex.h"
 #include "closed_forms.h"
+#include "graspx/geometry/convex.h"
 
 namespace graspx::geometry {
 namespace {

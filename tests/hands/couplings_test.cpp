@@ -164,7 +164,8 @@ TEST(GraspTypes, OpposedThumbPreshapesPutThumbInFrontOfPalm) {
   EXPECT_EQ(platform.preshape.norm(), 0.0);
   for (int i = 0; i < hand.num_dofs(); ++i) {
     const std::string& dof = hand.dofs()[i].name;
-    const bool base = dof == "index_j1" || dof == "middle_j1" || dof == "ring_j0" || dof == "little_j0";
+    const bool base =
+        dof == "index_j1" || dof == "middle_j1" || dof == "ring_j0" || dof == "little_j0";
     EXPECT_EQ(platform.closing_speed[i] > 0, base) << dof;
   }
 }

@@ -90,15 +90,15 @@ TEST(LibraryTest, FullMugIsHollowWithOpenTopAndHandle) {
   EXPECT_LT(full.mass_properties().volume, 0.4 * solid.mass_properties().volume);
   // The cavity is empty above the 6 mm bottom, all the way up to the open top.
   for (double z : {0.01, 0.04, 0.078, 0.085}) EXPECT_FALSE(Occupied(full, Vector3d(0, 0, z)));
-  EXPECT_TRUE(Occupied(full, Vector3d(0, 0, 0.003)));       // bottom
+  EXPECT_TRUE(Occupied(full, Vector3d(0, 0, 0.003)));  // bottom
   // The wall is a tube, 6 mm thick (FCL collides with its surface: the probe
   // reaches both faces from the middle of the wall).
   EXPECT_TRUE(Occupied(full, Vector3d(-0.037, 0, 0.079), 0.0035));  // rim, -x side
   EXPECT_TRUE(Occupied(full, Vector3d(0, 0.037, 0.05), 0.0035));    // wall
   EXPECT_FALSE(Occupied(full, Vector3d(0, 0.0325, 0.05)));          // inside the wall
   EXPECT_FALSE(Occupied(full, Vector3d(0, 0.0415, 0.05)));          // outside the wall
-  EXPECT_FALSE(Occupied(full, Vector3d(0.05, 0, 0.043)));   // through the handle
-  EXPECT_TRUE(Occupied(full, Vector3d(0.062, 0, 0.043)));   // handle bar
+  EXPECT_FALSE(Occupied(full, Vector3d(0.05, 0, 0.043)));           // through the handle
+  EXPECT_TRUE(Occupied(full, Vector3d(0.062, 0, 0.043)));           // handle bar
   EXPECT_TRUE(Occupied(solid, Vector3d(0, 0, 0.04)));
   // Centre of mass shifted towards the handle.
   EXPECT_GT(full.mass_properties().p_OScm.x(), 0.0);

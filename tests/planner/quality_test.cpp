@@ -295,7 +295,8 @@ TEST(Quality, CoplanarBoxContactsFromAWrapAreClosed) {
     c.mu = mu;
     return c;
   };
-  const Eigen::Vector3d n_edge_a(-0.092268359463340277, 0.99573417629503091, -2.7755575615566209e-13);
+  const Eigen::Vector3d n_edge_a(-0.092268359463340277, 0.99573417629503091,
+                                 -2.7755575615566209e-13);
   const Eigen::Vector3d n_edge_b(-0.092268359463289276, 0.9957341762950358, 2.7755575615550871e-13);
   const std::vector<Contact> cs = {
       contact({0.032500000000000001, -0.070000000000000007, 0.11249999999999988}, n_edge_a, 1.0),

@@ -15,7 +15,8 @@ namespace graspx::planner {
 const std::vector<std::string>& MaterialNames();
 
 /// Static friction coefficient between materials `a` and `b`.
-/// @throws core::InputError naming an unknown material (user input: an object description's "material").
+/// @throws core::InputError naming an unknown material (user input: an object description's
+/// "material").
 double FrictionCoefficient(const std::string& a, const std::string& b);
 
 /// Material of a hand link in the kinematic grasp simulation: links that
