@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "bullet_multibody.h"
 #include "bullet_shapes.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
@@ -74,7 +75,8 @@ Matrix3d ZToAxis(const Vector3d& axis) {
 }
 
 struct HandBody {
-  btRigidBody* rb = nullptr;
+  btCollisionObject* co = nullptr;            // the body (rigid bodies) or its collider (multibody)
+  btRigidBody* rb = nullptr;                  // rigid bodies only
   Isometry3d X_HB0 = Isometry3d::Identity();  // body frame in H at the start
   std::vector<int> child_links;               // compound child index -> link
   std::vector<int> links;                     // the links of the body
@@ -259,8 +261,8 @@ struct BulletScene::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<GraspWorld> world;
+  std::unique_ptr<btConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> rigid_bodies;
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
@@ -282,6 +284,10 @@ struct BulletScene::Impl {
   CullRules cull;
   std::deque<ShapeBound> bounds;  // user pointers of the compound children and the table
   std::vector<std::unique_ptr<CulledCreateFunc>> culled_create;
+  // The multibody hand (params.multibody; last: removed from the world
+  // before it is destroyed), its link per body (-1: the base).
+  std::vector<int> body_joint;  // per body: the joint that moves it (-1: the root)
+  std::unique_ptr<MultiBodyHand> multibody;
 
   Impl(const objects::Object& o, const hands::HandModel& h, const SceneParams& p)
       : object(o), hand(h), params(p) {}
@@ -293,6 +299,10 @@ struct BulletScene::Impl {
   void BuildObject();
   void BuildHand(const hands::GraspType& grasp);
   void BuildHinges();
+  /// The multibody hand of the bodies BuildHand made (params.multibody).
+  void BuildMultiBody(const std::vector<btCollisionShape*>& body_shapes,
+                      const std::vector<double>& body_mass,
+                      const std::vector<Vector3d>& body_principal);
   /// Friction tables and the link pairs that collide (validates materials).
   void SetupContactRules(const HandMaterials& m);
   /// Link pairs that penetrate deeper than `depth` (m) at the preshape do
@@ -302,7 +312,7 @@ struct BulletScene::Impl {
   void IgnoreNonCollidingBodies();
   /// Bounds of every compound child of `body` for the pair cull; `links`:
   /// the child's hand link, empty for the object.
-  void BoundChildren(btRigidBody* body, const std::vector<int>& links);
+  void BoundChildren(btCollisionObject* body, const std::vector<int>& links);
   void BoundTable();
   /// Puts Bullet's algorithms of the convex shape pairs behind the cull.
   void InstallCull();
@@ -313,7 +323,7 @@ struct BulletScene::Impl {
     return bodies[b].child_links[child];
   }
   Isometry3d LinkPose(int l) const {
-    return Eg(bodies[link_body[l]].rb->getWorldTransform()) * X_BL[l];
+    return Eg(bodies[link_body[l]].co->getWorldTransform()) * X_BL[l];
   }
   /// Friction of link `l` with the object at p_L (link frame): its first pad
   /// holding the point (hands::OnSensorPatch), else the link's own.
@@ -407,7 +417,7 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
   const auto X_HL = hands::ForwardKinematics(hand, q_lock);
   link_body.assign(nl, 0);
   bodies.assign(1, HandBody{});
-  std::vector<int> body_joint(1, -1);
+  body_joint.assign(1, -1);
   for (int l = 1; l < nl; ++l) {
     const int j = hand.link(l).parent_joint;
     if (j >= 0 && moving.joint[j]) {
@@ -421,6 +431,9 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
   for (int l = 0; l < nl; ++l) bodies[link_body[l]].links.push_back(l);
   X_BL.assign(nl, Isometry3d::Identity());
   const int mask = kGroupObject | kGroupTable | (params.self_pairs.empty() ? 0 : kGroupHand);
+  std::vector<btCollisionShape*> body_shapes;  // multibody: the bodies' made later
+  std::vector<double> body_mass;
+  std::vector<Vector3d> body_principal;
   for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
     HandBody& hb = bodies[b];
     double mass = 0;
@@ -465,21 +478,58 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
         }
       }
     }
+    if (params.multibody) {
+      body_shapes.push_back(compound.get());
+      body_mass.push_back(mass);
+      body_principal.push_back(mf.principal);
+      shapes.push_back(std::move(compound));
+      continue;
+    }
     const Isometry3d X_WB = X_WH * hb.X_HB0;
-    hb.rb = AddBody(b == 0 ? 0.0 : mass, b == 0 ? Vector3d::Zero() : mf.principal, compound.get(),
-                    X_WB, kGroupHand, mask, b);
+    hb.co = hb.rb = AddBody(b == 0 ? 0.0 : mass, b == 0 ? Vector3d::Zero() : mf.principal,
+                            compound.get(), X_WB, kGroupHand, mask, b);
     shapes.push_back(std::move(compound));
     if (b == 0)
       hb.rb->setCollisionFlags(hb.rb->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
     hb.rb->setFriction(1.0);  // every hand point's friction is set in FixupContacts
     hb.rb->setDamping(0.0, 0.0);
   }
+  if (params.multibody) BuildMultiBody(body_shapes, body_mass, body_principal);
+}
+
+void BulletScene::Impl::BuildMultiBody(const std::vector<btCollisionShape*>& body_shapes,
+                                       const std::vector<double>& body_mass,
+                                       const std::vector<Vector3d>& body_principal) {
+  // Body b >= 1 is the multibody's link b - 1, a revolute joint about the
+  // axis of the joint that moves it: B in its parent body P at angle q is
+  // X_BL[parent link] * X_PJ * Rot(axis_J, q) * X_BL[child link]^-1 (the
+  // child link frame is J rotated by q).
+  std::vector<MultiBodyLinkSpec> specs(bodies.size() - 1);
+  for (std::size_t b = 1; b < bodies.size(); ++b) {
+    const int j = body_joint[b];
+    const hands::Joint& jt = hand.joint(j);
+    MultiBodyLinkSpec& l = specs[b - 1];
+    l.mass = body_mass[b];
+    l.principal = body_principal[b];
+    l.parent = link_body[jt.parent_link] - 1;
+    l.X_PB_zero = X_BL[jt.parent_link] * jt.X_PJ * X_BL[jt.child_link].inverse();
+    l.axis_B = X_BL[jt.child_link].linear() * jt.axis_J.normalized();
+    l.p_BJ = X_BL[jt.child_link].translation();
+    l.q_start = q_lock(j);
+    std::tie(l.lower, l.upper) = JointRange(hand, j);
+    l.shape = body_shapes[b];
+  }
+  const int mask = kGroupObject | kGroupTable | (params.self_pairs.empty() ? 0 : kGroupHand);
+  multibody = std::make_unique<MultiBodyHand>(world.get(), X_WH * bodies[0].X_HB0, body_shapes[0],
+                                              specs, kGroupHand, mask);
+  for (std::size_t b = 0; b < bodies.size(); ++b) bodies[b].co = multibody->collider(b);
 }
 
 void BulletScene::Impl::BuildHinges() {
   // Hinges for the moving joints (angle = q by construction: at q = 0 the
   // child link frame coincides with J), with the joint limits.
   hinge.assign(hand.num_joints(), nullptr);
+  if (params.multibody) return;  // joints of the multibody
   for (int j = 0; j < hand.num_joints(); ++j) {
     if (!moving.joint[j]) continue;
     const auto& jt = hand.joint(j);
@@ -540,6 +590,18 @@ void BulletScene::Impl::ExcludePairsPenetratingAtStart(double depth) {
 }
 
 void BulletScene::Impl::IgnoreNonCollidingBodies() {
+  if (multibody) {
+    const int n = static_cast<int>(bodies.size());
+    std::vector<std::vector<bool>> pairs(n, std::vector<bool>(n, false));
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        for (int la : bodies[a].links)
+          for (int lb : bodies[b].links) pairs[a][b] = pairs[a][b] || (a != b && collide[la][lb]);
+      }
+    }
+    multibody->SetBodyPairs(std::move(pairs));
+    return;
+  }
   for (int a = 0; a < static_cast<int>(bodies.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(bodies.size()); ++b) {
       bool any = false;
@@ -553,7 +615,7 @@ void BulletScene::Impl::IgnoreNonCollidingBodies() {
   }
 }
 
-void BulletScene::Impl::BoundChildren(btRigidBody* body, const std::vector<int>& links) {
+void BulletScene::Impl::BoundChildren(btCollisionObject* body, const std::vector<int>& links) {
   auto* compound = static_cast<btCompoundShape*>(body->getCollisionShape());
   for (int i = 0; i < compound->getNumChildShapes(); ++i) {
     ShapeBound& c = bounds.emplace_back();
@@ -588,7 +650,7 @@ void BulletScene::Impl::InstallCull() {
   cull.collide = &collide;
   BoundTable();
   BoundChildren(obj, {});
-  for (const HandBody& hb : bodies) BoundChildren(hb.rb, hb.child_links);
+  for (const HandBody& hb : bodies) BoundChildren(hb.co, hb.child_links);
   cull.slack *= 1.01f;  // rounding (single precision)
   const int kinds[] = {BOX_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, CAPSULE_SHAPE_PROXYTYPE,
                        SPHERE_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE};
@@ -647,6 +709,13 @@ void SetSolverInfo(const SceneParams& p, btContactSolverInfo* info) {
   }
   info->m_warmstartingFactor = static_cast<btScalar>(p.warm_starting);
   if (p.friction_directions == 2) info->m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  if (p.multibody && p.warm_starting > 0) {
+    // Bullet's multibody solver starts its contact and joint rows from zero
+    // unless asked (rigid-body rows: m_warmstartingFactor, above); the same
+    // factor.
+    info->m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    info->m_articulatedWarmstartingFactor = static_cast<btScalar>(p.warm_starting);
+  }
 }
 
 }  // namespace
@@ -667,9 +736,15 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   s.config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   s.dispatcher = std::make_unique<btCollisionDispatcher>(s.config.get());
   s.broadphase = std::make_unique<btDbvtBroadphase>();
-  s.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-  s.world = std::make_unique<GraspWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
-                                         s.config.get(), [&s] { s.FixupContacts(); });
+  if (params.multibody) {
+    s.world = MakeMultiBodyWorld(
+        s.dispatcher.get(), s.broadphase.get(), s.config.get(), [&s] { s.FixupContacts(); },
+        &s.solver);
+  } else {
+    s.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    s.world = std::make_unique<GraspWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
+                                           s.config.get(), [&s] { s.FixupContacts(); });
+  }
   s.world->setGravity(btVector3(0, 0, -kGravity));
   SetSolverInfo(params, &s.world->getSolverInfo());
   s.SetupContactRules(materials);
@@ -698,6 +773,12 @@ void BulletScene::ReadJoints(Eigen::VectorXd* q, Eigen::VectorXd* qd) const {
       continue;
     }
     const auto& jt = s.hand.joint(j);
+    if (s.multibody) {
+      const int link = s.link_body[jt.child_link] - 1;
+      (*q)(j) = s.multibody->JointAngle(link);
+      (*qd)(j) = s.multibody->JointRate(link);
+      continue;
+    }
     const Isometry3d X_WJ = s.LinkPose(jt.parent_link) * jt.X_PJ;
     const Matrix3d R = X_WJ.linear().transpose() * s.LinkPose(jt.child_link).linear();
     const Eigen::Quaterniond qt(R);
@@ -727,12 +808,26 @@ const Isometry3d& BulletScene::wrist_pose() const { return impl_->X_WH; }
 
 void BulletScene::SetWristPose(const Isometry3d& X_WH) {
   impl_->X_WH = X_WH;
+  if (impl_->multibody) {
+    impl_->multibody->SetBasePose(X_WH * impl_->bodies[0].X_HB0);
+    return;
+  }
   impl_->bodies[0].rb->setWorldTransform(Bt(X_WH * impl_->bodies[0].X_HB0));
 }
 
 void BulletScene::Apply(const std::vector<JointCommand>& commands) {
   Impl& s = *impl_;
   const double dt = s.params.step;
+  if (s.multibody) {
+    for (int j = 0; j < s.hand.num_joints(); ++j) {
+      if (!s.moving.joint[j]) continue;
+      const JointCommand& c = commands[j];
+      const int link = s.link_body[s.hand.joint(j).child_link] - 1;
+      if (c.torque != 0.0) s.multibody->AddJointTorque(link, c.torque);
+      s.multibody->SetMotor(link, c.motor, c.motor_velocity, c.motor_torque * dt);
+    }
+    return;
+  }
   for (int j = 0; j < s.hand.num_joints(); ++j) {
     btHingeConstraint* h = s.hinge[j];
     if (h == nullptr) continue;
@@ -818,7 +913,7 @@ struct TouchCallback : btCollisionWorld::ContactResultCallback {
 
 bool BulletScene::RootTouchesTable(double threshold) const {
   TouchCallback cb(threshold);
-  impl_->world->contactPairTest(impl_->bodies[0].rb, impl_->table, cb);
+  impl_->world->contactPairTest(impl_->bodies[0].co, impl_->table, cb);
   return cb.touching;
 }
 

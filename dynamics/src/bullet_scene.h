@@ -2,9 +2,10 @@
 // The Bullet world of one dynamic grasp execution: the table, the object
 // (one dynamic compound body), the hand (a kinematic root body held by the
 // arm, a dynamic body per moving link with its welded descendants, hinges at
-// the URDF joints with their limits), self-collision by GraspIt!'s rule and
-// the contact materials. This header is free of Bullet (pimpl): only
-// bullet_scene.cpp and bullet_shapes.cpp include Bullet.
+// the URDF joints with their limits; or the same bodies as one multibody,
+// SceneParams::multibody), self-collision by GraspIt!'s rule and the contact
+// materials. This header is free of Bullet (pimpl): only bullet_scene.cpp,
+// bullet_multibody.cpp and bullet_shapes.cpp include Bullet.
 //
 // Frames: W the world = the object frame O at the start (z up, table top at
 // z = 0, gravity -z), H the hand base, L link frames. SI units.
@@ -74,6 +75,12 @@ struct SceneParams {
   /// contact point (hand links outside self_pairs; bounds farther apart than
   /// the contact distance). The same results, bit for bit, faster.
   bool cull_pairs = true;
+  /// The hand is one reduced-coordinate multibody (bullet_multibody.h:
+  /// Featherstone, the joints exact; limits and motors as multibody
+  /// constraints; DynamicOptions::hand_dynamics says which settings do not
+  /// apply) instead of
+  /// rigid bodies joined by hinges.
+  bool multibody = false;
 };
 
 /// The bodies a contact point is between.

@@ -56,6 +56,9 @@ void CheckOptions(const DynamicOptions& opt) {
   check(opt.warm_starting >= 0 && opt.warm_starting <= 1, "warm_starting (must be in [0, 1])");
   check(opt.joint_armature >= 0 && opt.joint_armature <= 1e-2,
         "joint_armature (must be in [0, 0.01] kg m^2)");
+  check(opt.hand_dynamics == HandDynamics::kRigidBodies ||
+            opt.hand_dynamics == HandDynamics::kMultiBody,
+        "hand_dynamics (must be kRigidBodies or kMultiBody)");
   check(opt.cone_edges >= 3 && opt.cone_edges <= 64, "cone_edges");
   check(opt.judgement_tolerance >= 0 && opt.judgement_tolerance <= 0.01, "judgement_tolerance");
 }
@@ -92,6 +95,7 @@ SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptio
   if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
   p.drive_all_dofs = opt.drive_all_dofs;
   p.cull_pairs = opt.cull_pairs;
+  p.multibody = opt.hand_dynamics == HandDynamics::kMultiBody;
   return p;
 }
 
@@ -119,6 +123,7 @@ struct Execution {
   double t = 0.0;
   int steps = 0;
   double max_penetration = 0.0;
+  double max_joint_drift = 0.0, max_joint_axis_drift = 0.0;
 
   Execution(const planner::GraspSimulator& sim_, const hands::GraspType& g,
             const Isometry3d& X_OH_start, const DynamicOptions& o, GraspLog* l)
@@ -147,6 +152,23 @@ struct Execution {
     for (const ScenePoint& p : contacts) {
       if (p.kind == PairKind::kHandObject || p.kind == PairKind::kObjectTable)
         max_penetration = std::max(max_penetration, -p.distance);
+    }
+    MeasureJointDrift();
+  }
+  /// How far the moving joints come apart in the link poses: the joint's
+  /// origin and axis on the parent (X_WL[parent] X_PJ) against the child
+  /// link's (its frame is J rotated about the axis).
+  void MeasureJointDrift() {
+    for (int j = 0; j < hand.num_joints(); ++j) {
+      if (!scene.moving().joint[j]) continue;
+      const hands::Joint& jt = hand.joint(j);
+      const Isometry3d X_WJ = X_WL[jt.parent_link] * jt.X_PJ;
+      const Isometry3d& X_WC = X_WL[jt.child_link];
+      max_joint_drift = std::max(max_joint_drift, (X_WJ.translation() - X_WC.translation()).norm());
+      const Vector3d a = X_WJ.linear() * jt.axis_J.normalized();
+      const Vector3d b = X_WC.linear() * jt.axis_J.normalized();
+      max_joint_axis_drift =
+          std::max(max_joint_axis_drift, std::atan2(a.cross(b).norm(), a.dot(b)));
     }
   }
   bool Touching(PairKind kind, double threshold = kTouch) const {
@@ -480,6 +502,8 @@ DynamicOutcome ExecuteGrasp(const planner::GraspSimulator& sim, const hands::Gra
     table = !Retract(ex, X_OH_start, retract, &travel);
   out.approach_travel = travel;
   out.max_penetration = ex.max_penetration;
+  out.max_joint_drift = ex.max_joint_drift;
+  out.max_joint_axis_drift = ex.max_joint_axis_drift;
   out.sim_time = ex.t;
   out.steps = ex.steps;
   if (table || end == ApproachEnd::kPassed) {
@@ -494,6 +518,8 @@ DynamicOutcome ExecuteGrasp(const planner::GraspSimulator& sim, const hands::Gra
   Judge(ex, p_W_com_start, &out);
   if (opt.lift_test) out.lifted = Lift(ex, t_close0);
   out.max_penetration = ex.max_penetration;
+  out.max_joint_drift = ex.max_joint_drift;
+  out.max_joint_axis_drift = ex.max_joint_axis_drift;
   out.sim_time = ex.t;
   out.steps = ex.steps;
   return finish();

@@ -12,6 +12,7 @@
 // Usage: graspx_dynamic_agreement OBJECT MODEL HAND GRASP [--top N]
 //          [--threads T] [--approaches] [--tolerance M]
 //          [--trace K] [--no-thumb] [--link-force] [--drive-all] [--kp K] [--ramp S] [--force N]
+//          [solver flags: --iterations N ... --armature I, --multibody]
 // Output: one line per best grasp, then a summary line. Deterministic for
 // any thread count.
 #include <algorithm>
@@ -121,6 +122,8 @@ bool ParseSolverFlag(int argc, char** argv, int* i, dynamics::DynamicOptions* op
     opt->warm_starting = std::atof(argv[++*i]);
   } else if (a == "--armature" && value) {
     opt->joint_armature = std::atof(argv[++*i]);
+  } else if (a == "--multibody") {
+    opt->hand_dynamics = dynamics::HandDynamics::kMultiBody;
   } else {
     return false;
   }
@@ -132,8 +135,10 @@ bool ParseSolverFlag(int argc, char** argv, int* i, dynamics::DynamicOptions* op
 void PrintPhysics(const std::vector<Dynamic>& dyn) {
   if (dyn.empty()) return;
   std::vector<double> pen, fin, disp;
-  double wall = 0, simulated = 0;
+  double wall = 0, simulated = 0, drift = 0, axis_drift = 0;
   for (const Dynamic& d : dyn) {
+    drift = std::max(drift, d.regions.max_joint_drift);
+    axis_drift = std::max(axis_drift, d.regions.max_joint_axis_drift);
     pen.push_back(1e3 * d.regions.max_penetration);
     fin.push_back(1e3 * d.regions.final_penetration);
     disp.push_back(1e3 * d.regions.object_displacement);
@@ -149,9 +154,9 @@ void PrintPhysics(const std::vector<Dynamic>& dyn) {
   };
   std::printf(
       "; peak penetration median %.2f max %.2f mm; final median %.2f max %.2f mm; displacement "
-      "median %.1f max %.1f mm; cost %.0f ms per s simulated",
+      "median %.1f max %.1f mm; cost %.0f ms per s simulated; joint drift max %.3f mm, %.4f rad",
       median(pen), pen.back(), median(fin), fin.back(), median(disp), disp.back(),
-      1e3 * wall / std::max(simulated, 1e-9));
+      1e3 * wall / std::max(simulated, 1e-9), 1e3 * drift, axis_drift);
 }
 
 }  // namespace
@@ -163,7 +168,8 @@ int main(int argc, char** argv) {
                  "[--tolerance M] [--no-thumb] [--link-force] [--drive-all] [--kp K] [--ramp S] "
                  "[--force N] [--regions-only] [--iterations N] [--step S] "
                  "[--friction-directions 1|2] [--contact-erp E] "
-                 "[--joint-erp E] [--split-impulse] [--warm-starting F] [--armature I]\n",
+                 "[--joint-erp E] [--split-impulse] [--warm-starting F] [--armature I] "
+                 "[--multibody]\n",
                  argv[0]);
     return 2;
   }
@@ -256,7 +262,7 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "%2zu (%.3f,%.3f,%.3f) kin eps %.4f [%s] | regions %s eps %.4f [%s] | bullet %s eps "
-        "%.4f [%s] | f2 %.2f N pads %s | disp %.1f mm pen %.2f / %.2f mm table %d\n",
+        "%.4f [%s] | f2 %.2f N pads %s | disp %.1f mm pen %.2f / %.2f mm table %d drift %.3f mm\n",
         k + 1, a.theta, a.phi, a.psi, kin[fc[k]].quality.epsilon_l1,
         LinkCounts(hand, kin[fc[k]].contacts).c_str(),
         planner::StatusName(d.regions.status).c_str(), d.regions.epsilon_l1,
@@ -264,7 +270,7 @@ int main(int argc, char** argv) {
         d.bullet.epsilon_l1, LinkCounts(hand, d.bullet.contacts).c_str(),
         d.regions.final_grasp_force, pads.c_str(), 1e3 * d.regions.object_displacement,
         1e3 * d.regions.max_penetration, 1e3 * d.regions.final_penetration,
-        d.regions.table_contact ? 1 : 0);
+        d.regions.table_contact ? 1 : 0, 1e3 * d.regions.max_joint_drift);
   }
   std::printf(
       "%s %s %s %s: kinematic contact %zu, force closure %d; best %zu held: regions %d, "

@@ -344,6 +344,78 @@ TEST(ExecuteGrasp, SolverSettingsAreValidatedAndTakeEffect) {
   }
 }
 
+// The reduced-coordinate hand (DynamicOptions::hand_dynamics = kMultiBody,
+// docs/dynamics.md "Reduced-coordinate hand (btMultiBody)"): a bad value is
+// rejected naming the field; a Barrett and a Robonaut grasp execute with it,
+// the hand starts at the preshape, its joints stay within their limits
+// throughout, the judged contacts lie on their links where the kinematic
+// model puts them (ForwardKinematics of the measured joints: a wrong link
+// frame or joint sign in the multibody would move them off), and two runs
+// are the same bit for bit.
+TEST(ExecuteGrasp, MultiBodyHandExecutesWithinLimitsAndDeterministically) {
+  {
+    DynamicOptions bad;
+    bad.hand_dynamics = static_cast<HandDynamics>(7);
+    const auto& g = F().hand.FindGraspType("wrap");
+    try {
+      ExecuteGrasp(F().object, F().hand, g, F().Pregrasp("wrap", M_PI / 2, kWrapPhi, 0), 0.0, bad);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("hand_dynamics"), std::string::npos) << e.what();
+    }
+  }
+  struct Case {
+    std::string hand, grasp;
+    objects::Object object;
+    double theta, phi;
+  };
+  const Case cases[] = {
+      {"barrett", "wrap", TestBox(), M_PI / 2, kWrapPhi},
+      {"robonaut", "thumb_wrap", objects::LoadObject("bottle"), M_PI / 2, 0.0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.hand);
+    const hands::HandModel& hand = hands::BuiltinHand(c.hand);
+    const planner::GraspSimulator sim(c.object, hand);
+    const auto& g = hand.FindGraspType(c.grasp);
+    planner::Approach a;
+    a.theta = c.theta;
+    a.phi = c.phi;
+    const Eigen::Isometry3d X = sim.PregraspPose(g, a);
+    DynamicOptions opt;
+    opt.hand_dynamics = HandDynamics::kMultiBody;
+    opt.close_time = 1.5;
+    GraspLog log;
+    const DynamicOutcome out = ExecuteGrasp(sim, g, X, 0.0, opt, &log);
+    EXPECT_NE(out.status, planner::GraspStatus::kNoContact);
+    EXPECT_FALSE(out.contacts.empty());
+    ASSERT_FALSE(log.rows.empty());
+    const Eigen::VectorXd q0 = hands::JointPositions(hand, g.preshape);
+    for (int j = 0; j < hand.num_joints(); ++j)
+      EXPECT_NEAR(log.rows.front().joints(j), q0(j), 2e-3) << hand.joint(j).name;
+    double excess = 0.0;  // rad beyond the URDF limits, worst over the log
+    for (const auto& row : log.rows) {
+      for (int j = 0; j < hand.num_joints(); ++j) {
+        excess = std::max(excess, hand.joint(j).lower - row.joints(j));
+        excess = std::max(excess, row.joints(j) - hand.joint(j).upper);
+      }
+    }
+    EXPECT_LT(excess, 0.01);
+    const auto X_HL = hands::ForwardKinematics(hand, out.joints);
+    for (const planner::GraspContact& gc : out.contacts) {
+      const Eigen::Vector3d p_L = (out.X_OH * X_HL[gc.link]).inverse() * gc.contact.p_OC;
+      double outside = 1.0;  // m outside the nearest collision shape's bounds
+      for (const Shape& sh : hand.link(gc.link).collision) {
+        Eigen::Vector3d lo, hi;
+        ShapeBounds(sh, &lo, &hi);
+        outside = std::min(outside, (p_L - p_L.cwiseMax(lo).cwiseMin(hi)).norm());
+      }
+      EXPECT_LT(outside, 1e-3) << hand.link(gc.link).name;
+    }
+    ExpectSameOutcome(out, ExecuteGrasp(sim, g, X, 0.0, opt));
+  }
+}
+
 TEST(ExecuteGrasp, ThreadSafeAndDeterministicAcrossThreads) {
   const auto& g = F().hand.FindGraspType("wrap");
   DynamicOptions opt;

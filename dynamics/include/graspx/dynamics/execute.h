@@ -30,6 +30,25 @@
 
 namespace graspx::dynamics {
 
+/// How the hand's links move in Bullet (docs/dynamics.md, "Reduced-coordinate
+/// hand (btMultiBody)").
+enum class HandDynamics {
+  /// A dynamic rigid body per moving link (with its welded descendants)
+  /// joined by btHingeConstraints, solved by sequential impulses with the
+  /// contacts: the joints hold only as well as the solver converges.
+  kRigidBodies,
+  /// One Featherstone multibody (btMultiBody): a fixed base (the palm and
+  /// the links welded to it) moved by the arm, a revolute link per moving
+  /// joint, the joints exact by construction; limits and motors are
+  /// multibody constraints. Bullet's multibody solver (3.24) gives every
+  /// hand contact two friction rows solved as one cone and no split
+  /// impulse, so friction_directions and split_impulse do not change the
+  /// hand's contacts, nor does joint_erp apply; warm_starting applies to the
+  /// multibody rows too. The base has no velocity (it is moved by pose), so
+  /// a moving wrist pushes by penetration recovery only.
+  kMultiBody,
+};
+
 /// Options of a dynamic grasp execution.
 struct DynamicOptions {
   double step = 1e-3;           ///< fixed simulation and control step (s), in (0, 0.01]
@@ -108,6 +127,8 @@ struct DynamicOptions {
   /// shapes whose bounds are farther apart than the contact distance. The
   /// same results bit for bit (false: the reference, for tests), faster.
   bool cull_pairs = true;
+  /// The hand's model in Bullet; kRigidBodies (default) or kMultiBody.
+  HandDynamics hand_dynamics = HandDynamics::kRigidBodies;
   int cone_edges = 8;  ///< friction pyramid edges for the quality
   /// The contacts the judgement evaluates: GraspIt!'s contact model (the
   /// contact-region vertices of the links in contact, judgement.h; default)
@@ -149,6 +170,13 @@ struct DynamicOutcome {
   /// Deepest hand-object contact at the judgement (m, >= 0): the steady
   /// penetration of the held grasp, where max_penetration is the peak.
   double final_penetration = 0.0;
+  /// The largest separation of a moving joint seen (m): the distance between
+  /// the joint's origin on its parent link and on its child link in any
+  /// step; its axis's, the angle (rad) between the axis on the two links.
+  /// Rounding only for HandDynamics::kMultiBody (joints exact); the
+  /// compliance of the hinge constraints for kRigidBodies.
+  double max_joint_drift = 0.0;
+  double max_joint_axis_drift = 0.0;
   /// Hand-table contact (within 0.5 mm) at the judgement: a finger stopped
   /// on the table while closing (GraspIt!'s rule: it simply stops there).
   bool table_contact = false;
