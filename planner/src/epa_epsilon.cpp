@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "graspx/planner/quality.h"
+#include "linear6.h"
 #include "sub_ridge_table.h"
 
 namespace graspx::planner {
@@ -34,9 +35,7 @@ constexpr double kClosureTol = 1e-12;
 constexpr int kMaxIds = 65535;  // packed 16-bit vertex ids
 constexpr size_t kMaxFacets = 4'000'000;
 
-inline double Dot6(const double* a, const double* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
-}
+using internal::Dot6;
 
 // ---------------------------------------------------------------- LP phase 1
 // Finds lambda >= 0, sum lambda = 1, sum lambda w = 0 on a dense 7-row tableau
@@ -178,32 +177,8 @@ class Epa {
       for (int c = 0; c < 6; ++c) M[r][c] = v[c] - c_[c];
       M[r][6] = 1.0;
     }
-    for (int k = 0; k < 6; ++k) {
-      int piv = k;
-      double best = std::abs(M[k][k]);
-      for (int r = k + 1; r < 6; ++r) {
-        if (std::abs(M[r][k]) > best) {
-          best = std::abs(M[r][k]);
-          piv = r;
-        }
-      }
-      if (!(best > 1e-300)) return false;
-      if (piv != k) {
-        for (int c = k; c < 7; ++c) std::swap(M[k][c], M[piv][c]);
-      }
-      const double inv = 1.0 / M[k][k];
-      for (int r = k + 1; r < 6; ++r) {
-        const double fr = M[r][k] * inv;
-        if (fr == 0.0) continue;
-        for (int c = k; c < 7; ++c) M[r][c] -= fr * M[k][c];
-      }
-    }
     double a[6];
-    for (int k = 5; k >= 0; --k) {
-      double s = M[k][6];
-      for (int c = k + 1; c < 6; ++c) s -= M[k][c] * a[c];
-      a[k] = s / M[k][k];
-    }
+    if (!internal::SolveLinear6(M, 1e-300, a)) return false;
     const double na = std::sqrt(Dot6(a, a));
     if (!std::isfinite(na) || !(na > 0.0)) return false;
     double u[6];
@@ -457,15 +432,7 @@ bool CompleteSimplex(const std::vector<double>& W, int n, double scale,
   int dim = 0;
   const double flat = kFlatTol * scale;
   auto residual = [&](int idx, double* r) {
-    const double* o = &W[chosen[0] * 6];
-    for (int c = 0; c < 6; ++c) r[c] = W[idx * 6 + c] - o[c];
-    for (int pass = 0; pass < 2; ++pass) {  // re-orthogonalise once
-      for (int k = 0; k < dim; ++k) {
-        const double t = Dot6(r, Q[k]);
-        for (int c = 0; c < 6; ++c) r[c] -= t * Q[k][c];
-      }
-    }
-    return std::sqrt(Dot6(r, r));
+    return internal::Residual6(&W[idx * 6], &W[chosen[0] * 6], Q, dim, r);
   };
   auto add = [&](int idx) -> bool {
     if (chosen.empty()) {

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "graspx/planner/quality.h"
+#include "linear6.h"
 #include "sub_ridge_table.h"
 
 namespace graspx::planner {
@@ -48,9 +49,7 @@ constexpr double kInvertedAbs = 1e-16;
 constexpr int kMaxIds = 65535;  // packed 16-bit vertex ids
 constexpr size_t kMaxFacets = 4'000'000;
 
-inline double Dot6(const double* a, const double* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
-}
+using internal::Dot6;
 
 // det of the 6x6 matrix whose rows are rows[0..5] (6 doubles each), by
 // Laplace expansion over the 2x2 minors of the row pairs (0,1), (2,3), (4,5):
@@ -145,14 +144,7 @@ double SpreadSimplex(const std::vector<double>& W, int n, int (&simplex)[7]) {
     int best_i = -1;
     for (int i = 0; i < n; ++i) {
       double r[6];
-      for (int c = 0; c < 6; ++c) r[c] = W[i * 6 + c] - W[first * 6 + c];
-      for (int pass = 0; pass < 2; ++pass) {  // re-orthogonalised once
-        for (int k = 0; k < dim; ++k) {
-          const double t = Dot6(r, Q[k]);
-          for (int c = 0; c < 6; ++c) r[c] -= t * Q[k][c];
-        }
-      }
-      const double d = std::sqrt(Dot6(r, r));
+      const double d = internal::Residual6(&W[i * 6], &W[first * 6], Q, dim, r);
       if (d > best) {
         best = d;
         best_i = i;
@@ -347,27 +339,8 @@ bool HullBuilder::SolvePlane(int f) {
     for (int c = 0; c < 6; ++c) M[r][c] = v[c];
     M[r][6] = 1.0;
   }
-  for (int k = 0; k < 6; ++k) {
-    int piv = k;
-    for (int r = k + 1; r < 6; ++r) {
-      if (std::abs(M[r][k]) > std::abs(M[piv][k])) piv = r;
-    }
-    if (!(std::abs(M[piv][k]) > 0.0)) return false;
-    if (piv != k) {
-      for (int c = k; c < 7; ++c) std::swap(M[k][c], M[piv][c]);
-    }
-    const double inv = 1.0 / M[k][k];
-    for (int r = k + 1; r < 6; ++r) {
-      const double fr = M[r][k] * inv;
-      for (int c = k; c < 7; ++c) M[r][c] -= fr * M[k][c];
-    }
-  }
   double a[6];
-  for (int k = 5; k >= 0; --k) {
-    double s = M[k][6];
-    for (int c = k + 1; c < 6; ++c) s -= M[k][c] * a[c];
-    a[k] = s / M[k][k];
-  }
+  if (!internal::SolveLinear6(M, 0.0, a)) return false;
   const double na = std::sqrt(Dot6(a, a));
   if (!std::isfinite(na) || !(na > 0.0)) return false;
   for (int c = 0; c < 6; ++c) planes_[f].u[c] = a[c] / na;
