@@ -1,6 +1,7 @@
 // The hand as one Featherstone multibody (see bullet_multibody.h).
 #include "bullet_multibody.h"
 
+#include <cmath>
 #include <utility>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -111,20 +112,22 @@ MultiBodyHand::MultiBodyHand(btDiscreteDynamicsWorld* world, const Eigen::Isomet
   SetBasePose(X_WB);
   for (int b = 0; b <= n; ++b) world->addCollisionObject(colliders_[b].get(), group, mask);
   for (int i = 0; i < n; ++i) {
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body_.get(), i, links[i].lower,
-                                                                   links[i].upper);
-    mbw->addMultiBodyConstraint(limit.get());
-    limits_.push_back(std::move(limit));
-    auto motor = std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 0.0);
-    mbw->addMultiBodyConstraint(motor.get());
-    motors_.push_back(std::move(motor));
+    limits_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
+        body_.get(), i, links[i].lower, links[i].upper));
+    motors_.push_back(std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 0.0));
+    lower_.push_back(links[i].lower);
+    upper_.push_back(links[i].upper);
   }
+  limit_in_.assign(n, false);
+  motor_in_.assign(n, false);
 }
 
 MultiBodyHand::~MultiBodyHand() {
   auto* mbw = static_cast<btMultiBodyDynamicsWorld*>(world_);
-  for (auto& m : motors_) mbw->removeMultiBodyConstraint(m.get());
-  for (auto& l : limits_) mbw->removeMultiBodyConstraint(l.get());
+  for (std::size_t i = 0; i < motors_.size(); ++i) {
+    if (motor_in_[i]) mbw->removeMultiBodyConstraint(motors_[i].get());
+    if (limit_in_[i]) mbw->removeMultiBodyConstraint(limits_[i].get());
+  }
   for (auto& c : colliders_) world_->removeCollisionObject(c.get());
   mbw->removeMultiBody(body_.get());
 }
@@ -149,10 +152,42 @@ double MultiBodyHand::JointRate(int link) const { return body_->getJointVel(link
 
 void MultiBodyHand::AddJointTorque(int link, double tau) { body_->addJointTorque(link, tau); }
 
+namespace {
+
+/// Adds or removes a multibody constraint; a removed one forgets its
+/// impulses (they would warm-start it when it is added again).
+void Place(btDiscreteDynamicsWorld* world, btMultiBodyConstraint* c, bool want, bool* in) {
+  if (want == *in) return;
+  auto* mbw = static_cast<btMultiBodyDynamicsWorld*>(world);
+  if (want) {
+    mbw->addMultiBodyConstraint(c);
+  } else {
+    mbw->removeMultiBodyConstraint(c);
+    for (int r = 0; r < c->getNumRows(); ++r) c->internalSetAppliedImpulse(r, 0);
+  }
+  *in = want;
+}
+
+}  // namespace
+
 void MultiBodyHand::SetMotor(int link, bool on, double rate, double max_impulse) {
   btMultiBodyJointMotor* m = motors_[link].get();
   m->setVelocityTarget(on ? rate : 0.0);
   m->setMaxAppliedImpulse(on ? max_impulse : 0.0);
+  bool in = motor_in_[link];
+  Place(world_, m, on, &in);
+  motor_in_[link] = in;
+}
+
+void MultiBodyHand::UpdateLimitRows(double dt) {
+  for (std::size_t i = 0; i < limits_.size(); ++i) {
+    const int link = static_cast<int>(i);
+    const double q = body_->getJointPos(link);
+    const double reach = kLimitReach + std::abs(body_->getJointVel(link)) * dt;
+    bool in = limit_in_[i];
+    Place(world_, limits_[i].get(), q - lower_[i] < reach || upper_[i] - q < reach, &in);
+    limit_in_[i] = in;
+  }
 }
 
 }  // namespace graspx::dynamics

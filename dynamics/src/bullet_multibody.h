@@ -71,8 +71,16 @@ class MultiBodyHand {
   /// Adds a joint torque (N m) for the next step (cleared after it).
   void AddJointTorque(int link, double tau);
   /// The joint's velocity motor for the next steps: towards `rate` (rad/s)
-  /// with at most `max_impulse` (N m s) per step; off when !on.
+  /// with at most `max_impulse` (N m s) per step; off when !on (its row
+  /// then leaves the solver).
   void SetMotor(int link, bool on, double rate, double max_impulse);
+  /// Before a step of `dt` (s): a joint's limit rows are in the solver only
+  /// when the joint is within kLimitReach + |rate| dt of a limit. Farther
+  /// away its rows carry no impulse (a limit row lets the joint approach
+  /// at up to distance / dt), so leaving them out changes nothing but the
+  /// cost.
+  void UpdateLimitRows(double dt);
+  static constexpr double kLimitReach = 0.1;  ///< rad: 100 rad/s (Bullet's rate cap) x 1 ms
 
  private:
   class Collider;
@@ -81,6 +89,8 @@ class MultiBodyHand {
   std::vector<std::unique_ptr<Collider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> limits_;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
+  std::vector<bool> limit_in_, motor_in_;  // per link: its rows are in the world
+  std::vector<double> lower_, upper_;      // per link: the joint range (rad)
   std::vector<std::vector<bool>> collide_;
 };
 

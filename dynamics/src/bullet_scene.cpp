@@ -848,6 +848,7 @@ void BulletScene::Apply(const std::vector<JointCommand>& commands) {
 
 void BulletScene::Step() {
   const double dt = impl_->params.step;
+  if (impl_->multibody) impl_->multibody->UpdateLimitRows(dt);
   impl_->world->stepSimulation(dt, 0, dt);
 }
 
