@@ -284,7 +284,7 @@ struct BulletScene::Impl {
   CullRules cull;
   std::deque<ShapeBound> bounds;  // user pointers of the compound children and the table
   std::vector<std::unique_ptr<CulledCreateFunc>> culled_create;
-  // The multibody hand (params.multibody; last: removed from the world
+  // The multibody hand (params.multibody(); last: removed from the world
   // before it is destroyed), its link per body (-1: the base).
   std::vector<int> body_joint;  // per body: the joint that moves it (-1: the root)
   std::unique_ptr<MultiBodyHand> multibody;
@@ -299,7 +299,7 @@ struct BulletScene::Impl {
   void BuildObject();
   void BuildHand(const hands::GraspType& grasp);
   void BuildHinges();
-  /// The multibody hand of the bodies BuildHand made (params.multibody).
+  /// The multibody hand of the bodies BuildHand made (params.multibody()).
   void BuildMultiBody(const std::vector<btCollisionShape*>& body_shapes,
                       const std::vector<double>& body_mass,
                       const std::vector<Vector3d>& body_principal);
@@ -457,12 +457,12 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
       c = X_HL[b == 0 ? 0 : hand.joint(body_joint[b]).child_link].translation();
       I = 1e-8 * Matrix3d::Identity();
     }
-    if (b > 0 && params.joint_armature > 0) {
+    if (b > 0 && params.options.joint_armature > 0) {
       // The reflected rotor inertia about the joint axis (the child link
       // frame is the joint frame rotated about it: same axis).
       const hands::Joint& jt = hand.joint(body_joint[b]);
       const Vector3d a_H = X_HL[jt.child_link].linear() * jt.axis_J.normalized();
-      I += params.joint_armature * a_H * a_H.transpose();
+      I += params.options.joint_armature * a_H * a_H.transpose();
     }
     MassFrame mf = PrincipalFrame(mass, c, I);
     if (b == 0) mf.X_FB = Isometry3d::Identity();
@@ -478,7 +478,7 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
         }
       }
     }
-    if (params.multibody) {
+    if (params.multibody()) {
       body_shapes.push_back(compound.get());
       body_mass.push_back(mass);
       body_principal.push_back(mf.principal);
@@ -494,7 +494,7 @@ void BulletScene::Impl::BuildHand(const hands::GraspType& grasp) {
     hb.rb->setFriction(1.0);  // every hand point's friction is set in FixupContacts
     hb.rb->setDamping(0.0, 0.0);
   }
-  if (params.multibody) BuildMultiBody(body_shapes, body_mass, body_principal);
+  if (params.multibody()) BuildMultiBody(body_shapes, body_mass, body_principal);
 }
 
 void BulletScene::Impl::BuildMultiBody(const std::vector<btCollisionShape*>& body_shapes,
@@ -529,7 +529,7 @@ void BulletScene::Impl::BuildHinges() {
   // Hinges for the moving joints (angle = q by construction: at q = 0 the
   // child link frame coincides with J), with the joint limits.
   hinge.assign(hand.num_joints(), nullptr);
-  if (params.multibody) return;  // joints of the multibody
+  if (params.multibody()) return;  // joints of the multibody
   for (int j = 0; j < hand.num_joints(); ++j) {
     if (!moving.joint[j]) continue;
     const auto& jt = hand.joint(j);
@@ -542,7 +542,7 @@ void BulletScene::Impl::BuildHinges() {
                                                  Bt(frameB), true);
     const auto [lower, upper] = JointRange(hand, j);
     h->setLimit(lower, upper, 0.9, 0.3, 1.0);
-    h->setParam(BT_CONSTRAINT_ERP, static_cast<btScalar>(params.joint_erp));
+    h->setParam(BT_CONSTRAINT_ERP, static_cast<btScalar>(params.options.joint_erp));
     hinge[j] = h.get();
     // Collisions of the two bodies are decided by the self-collision pairs.
     world->addConstraint(h.get(), false);
@@ -699,22 +699,22 @@ void BulletScene::Impl::FixupContacts() {
 namespace {
 
 void SetSolverInfo(const SceneParams& p, btContactSolverInfo* info) {
-  info->m_numIterations = p.solver_iterations;
+  info->m_numIterations = p.options.solver_iterations;
   // The world's erp is the contacts' (the hinges have their own, joint_erp);
   // erp2 is that of the split-impulse pass.
-  info->m_erp = info->m_erp2 = static_cast<btScalar>(p.contact_erp);
-  if (p.split_impulse) {
+  info->m_erp = info->m_erp2 = static_cast<btScalar>(p.options.contact_erp);
+  if (p.options.split_impulse) {
     info->m_splitImpulse = 1;
     info->m_splitImpulsePenetrationThreshold = 0;
   }
-  info->m_warmstartingFactor = static_cast<btScalar>(p.warm_starting);
-  if (p.friction_directions == 2) info->m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
-  if (p.multibody && p.warm_starting > 0) {
+  info->m_warmstartingFactor = static_cast<btScalar>(p.options.warm_starting);
+  if (p.options.friction_directions == 2) info->m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  if (p.multibody() && p.options.warm_starting > 0) {
     // Bullet's multibody solver starts its contact and joint rows from zero
     // unless asked (rigid-body rows: m_warmstartingFactor, above); the same
     // factor.
     info->m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
-    info->m_articulatedWarmstartingFactor = static_cast<btScalar>(p.warm_starting);
+    info->m_articulatedWarmstartingFactor = static_cast<btScalar>(p.options.warm_starting);
   }
 }
 
@@ -725,7 +725,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
                          const HandMaterials& materials, const SceneParams& params)
     : impl_(std::make_unique<Impl>(object, hand, params)) {
   Impl& s = *impl_;
-  s.moving = MovingPartsOf(hand, grasp, params.drive_all_dofs);
+  s.moving = MovingPartsOf(hand, grasp, params.options.drive_all_dofs);
   s.X_WH = X_WH;
   // Pools of 512 manifolds and algorithms instead of Bullet's 4096 each:
   // touching the 4 MB of the default pools (page faults) cost about 3 % of
@@ -736,7 +736,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   s.config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   s.dispatcher = std::make_unique<btCollisionDispatcher>(s.config.get());
   s.broadphase = std::make_unique<btDbvtBroadphase>();
-  if (params.multibody) {
+  if (params.multibody()) {
     s.world = MakeMultiBodyWorld(
         s.dispatcher.get(), s.broadphase.get(), s.config.get(), [&s] { s.FixupContacts(); },
         &s.solver);
@@ -752,7 +752,7 @@ BulletScene::BulletScene(const objects::Object& object, const hands::HandModel& 
   s.BuildObject();
   s.BuildHand(grasp);
   s.BuildHinges();
-  if (params.cull_pairs) s.InstallCull();
+  if (params.options.cull_pairs) s.InstallCull();
   if (!params.self_pairs.empty()) s.ExcludePairsPenetratingAtStart(1e-4);
   s.IgnoreNonCollidingBodies();
 }
@@ -817,7 +817,7 @@ void BulletScene::SetWristPose(const Isometry3d& X_WH) {
 
 void BulletScene::Apply(const std::vector<JointCommand>& commands) {
   Impl& s = *impl_;
-  const double dt = s.params.step;
+  const double dt = s.params.options.step;
   if (s.multibody) {
     for (int j = 0; j < s.hand.num_joints(); ++j) {
       if (!s.moving.joint[j]) continue;
@@ -847,7 +847,7 @@ void BulletScene::Apply(const std::vector<JointCommand>& commands) {
 }
 
 void BulletScene::Step() {
-  const double dt = impl_->params.step;
+  const double dt = impl_->params.options.step;
   if (impl_->multibody) impl_->multibody->UpdateLimitRows(dt);
   impl_->world->stepSimulation(dt, 0, dt);
 }
@@ -857,7 +857,7 @@ void BulletScene::DetectCollisions() { impl_->world->performDiscreteCollisionDet
 std::vector<ScenePoint> BulletScene::Contacts() const {
   const Impl& s = *impl_;
   std::vector<ScenePoint> out;
-  const double dt = s.params.step;
+  const double dt = s.params.options.step;
   const int nm = s.dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
     btPersistentManifold* man = s.dispatcher->getManifoldByIndexInternal(i);

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "graspx/dynamics/execute.h"
 #include "graspx/hands/hand_model.h"
 #include "graspx/objects/object.h"
 #include "hand_drive.h"
@@ -52,35 +53,18 @@ std::pair<double, double> JointRange(const hands::HandModel& hand, int joint);
 /// cylinders have their margin inside, spheres and capsules none).
 double ObjectOutsideMargin(const objects::Object& object);
 
-/// Numerical settings of the world.
+/// The settings of the world: the numerical fields of DynamicOptions
+/// (step, the solver fields, drive_all_dofs, cull_pairs, hand_dynamics;
+/// units, ranges and defaults there; the controller's fields are not read
+/// here) and the self-collision pairs.
 struct SceneParams {
-  double step = 1e-3;  ///< fixed step (s)
-  /// The solver settings (DynamicOptions' fields of the same names: units,
-  /// ranges and defaults there).
-  int solver_iterations = 20;
-  int friction_directions = 1;
-  double contact_erp = 0.2;
-  double joint_erp = 0.2;
-  bool split_impulse = false;
-  double warm_starting = 0.85;
-  double joint_armature = 0.0;
+  DynamicOptions options;
   /// The hand link pairs that collide with each other (the kinematic
   /// simulator's, planner::GraspSimulator::SelfCollisionPairs), except those
   /// that already penetrate at the preshape; empty: none do.
   std::vector<std::pair<int, int>> self_pairs;
-  /// DOFs that do not close are moving joints held at the preshape
-  /// (MovingPartsOf's drive_all); false: welded.
-  bool drive_all_dofs = true;
-  /// Bullet's narrow phase skips the convex shape pairs that cannot make a
-  /// contact point (hand links outside self_pairs; bounds farther apart than
-  /// the contact distance). The same results, bit for bit, faster.
-  bool cull_pairs = true;
-  /// The hand is one reduced-coordinate multibody (bullet_multibody.h:
-  /// Featherstone, the joints exact; limits and motors as multibody
-  /// constraints; DynamicOptions::hand_dynamics says which settings do not
-  /// apply) instead of
-  /// rigid bodies joined by hinges.
-  bool multibody = false;
+  /// The hand is one reduced-coordinate multibody (bullet_multibody.h).
+  bool multibody() const { return options.hand_dynamics == HandDynamics::kMultiBody; }
 };
 
 /// The bodies a contact point is between.

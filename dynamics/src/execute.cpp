@@ -84,18 +84,8 @@ ControllerParams ControllerParamsOf(const DynamicOptions& opt) {
 
 SceneParams SceneParamsOf(const planner::GraspSimulator& sim, const DynamicOptions& opt) {
   SceneParams p;
-  p.step = opt.step;
-  p.solver_iterations = opt.solver_iterations;
-  p.friction_directions = opt.friction_directions;
-  p.contact_erp = opt.contact_erp;
-  p.joint_erp = opt.joint_erp;
-  p.split_impulse = opt.split_impulse;
-  p.warm_starting = opt.warm_starting;
-  p.joint_armature = opt.joint_armature;
+  p.options = opt;
   if (opt.self_collision) p.self_pairs = sim.SelfCollisionPairs();
-  p.drive_all_dofs = opt.drive_all_dofs;
-  p.cull_pairs = opt.cull_pairs;
-  p.multibody = opt.hand_dynamics == HandDynamics::kMultiBody;
   return p;
 }
 
