@@ -12,6 +12,42 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// The first least of n times (a tournament tree, leaves in order): the
+/// same time and position as a scan `if (t[i] < least)` in order, for times
+/// that are not NaN (TimeStep's are quotients of a non-negative max and a
+/// positive rate). Update is O(log n).
+struct LeastTime {
+  std::vector<double> time;  // per node; node 1 is the root, leaves from `leaves`
+  std::vector<int> index;    // per node: the position of its least time (-1: padding)
+  int leaves = 0;
+
+  void Build(const std::vector<std::size_t>& items, const std::vector<double>& t) {
+    const int n = static_cast<int>(items.size());
+    leaves = 1;
+    while (leaves < n) leaves *= 2;
+    time.assign(2 * leaves, kInf);
+    index.assign(2 * leaves, -1);
+    for (int i = 0; i < n; ++i) {
+      time[leaves + i] = t[items[i]];
+      index[leaves + i] = i;
+    }
+    for (int k = leaves - 1; k >= 1; --k) Pull(k);
+  }
+  void Update(int position, double t) {
+    int k = leaves + position;
+    time[k] = t;
+    for (k /= 2; k >= 1; k /= 2) Pull(k);
+  }
+
+ private:
+  /// The left child (earlier positions) wins ties; padding is +inf at the end.
+  void Pull(int k) {
+    const int c = time[2 * k + 1] < time[2 * k] ? 2 * k + 1 : 2 * k;
+    time[k] = time[c];
+    index[k] = index[c];
+  }
+};
+
 /// The scratch state of the closing loop.
 class Closing {
  public:
@@ -217,32 +253,50 @@ class Closing {
       moving_pairs_.push_back(p);
       pair_time_[p] = PairTime(p);
     }
-    for (;;) {
-      int link_arg = -1;
-      int pair_arg = -1;
-      double dt_min = dt;
+    // The most constraining link and pair below dt (the first of equal
+    // times); a refresh changes one time, so only its own kind is scanned
+    // again. The pairs' least time below the links' least is the least time
+    // of the pairs' own scan from dt (the same first pair, the same value).
+    double link_min = 0.0, pair_min = 0.0;
+    int link_arg = -1, pair_arg = -1;
+    auto scan_links = [&] {
+      link_min = dt;
+      link_arg = -1;
       for (int l : moving_links_) {
-        if (link_time_[l] < dt_min) {
-          dt_min = link_time_[l];
+        if (link_time_[l] < link_min) {
+          link_min = link_time_[l];
           link_arg = l;
-          pair_arg = -1;
         }
       }
-      for (std::size_t p : moving_pairs_) {
-        if (pair_time_[p] < dt_min) {
-          dt_min = pair_time_[p];
-          pair_arg = static_cast<int>(p);
-          link_arg = -1;
-        }
+    };
+    // The pairs' least time comes from a tournament over moving_pairs_ (in
+    // order), updated along one path per refresh.
+    auto scan_pairs = [&] {
+      const int i = pair_tree_.index[1];
+      pair_min = dt;
+      pair_arg = -1;
+      if (i >= 0 && pair_tree_.time[1] < dt) {
+        pair_min = pair_tree_.time[1];
+        pair_arg = static_cast<int>(moving_pairs_[i]);
+        pair_tree_position_ = i;
       }
-      if (link_arg >= 0 && !object_gap_[link_arg].fresh) {
+    };
+    pair_tree_.Build(moving_pairs_, pair_time_);
+    scan_links();
+    scan_pairs();
+    for (;;) {
+      const bool pair_first = pair_arg >= 0 && pair_min < link_min;
+      if (!pair_first && link_arg >= 0 && !object_gap_[link_arg].fresh) {
         RefreshObject(link_arg);
         link_time_[link_arg] = LinkTime(link_arg);
-      } else if (pair_arg >= 0 && !pair_gap_[pair_arg].fresh) {
+        scan_links();
+      } else if (pair_first && !pair_gap_[pair_arg].fresh) {
         RefreshPair(pair_arg);
         pair_time_[pair_arg] = PairTime(pair_arg);
+        pair_tree_.Update(pair_tree_position_, pair_time_[pair_arg]);
+        scan_pairs();
       } else {
-        return dt_min;
+        return pair_first ? pair_min : link_min;
       }
     }
   }
@@ -284,6 +338,8 @@ class Closing {
   std::vector<double> pair_time_;   // per moving pair: PairTime
   std::vector<int> moving_links_;   // TimeStep's constraints
   std::vector<std::size_t> moving_pairs_;
+  LeastTime pair_tree_;          // over pair_time_ of moving_pairs_
+  int pair_tree_position_ = -1;  // the position of TimeStep's pair_arg in moving_pairs_
 };
 
 }  // namespace
