@@ -24,8 +24,21 @@ struct SimState {
   std::vector<LinkQueries> last_queries;
   int queries = 0;  ///< distance queries (diagnostic)
 
-  /// Recomputes q and X_OL from dofs, broke and X_OH.
+  /// Recomputes q and X_OL from dofs, broke and X_OH (hands::ForwardKinematics,
+  /// then X_OH * X_HL): a link pose whose inputs are bitwise those of the
+  /// last Update (its chain's joint values and, for X_OL, X_OH) is kept, not
+  /// recomputed; the poses are the same.
   void Update(const SimModel& model);
+
+  /// Update's last forward kinematics: the inputs and the poses computed from
+  /// them (X_OL may since have been moved by the approach; these were not).
+  struct Kinematics {
+    bool valid = false;
+    VectorXd q;
+    Isometry3d X_OH = Isometry3d::Identity();
+    std::vector<Isometry3d> X_HL, X_OL;
+    std::vector<char> changed;  // per link: recomputed by this Update
+  } fk;
 };
 
 /// A certified distance that is refreshed lazily: `dist` was exact when
