@@ -105,9 +105,26 @@ Distance GjkDistance(const Eigen::Vector3d& origin_a, double margin_a, const Sup
   return r;
 }
 
+/// Convex::CoreSupport with the point, segment and box cases inline (the
+/// same expressions; the other kinds call it).
+inline Eigen::Vector3d CoreSupport(const Convex& c, const Eigen::Vector3d& d) {
+  switch (c.kind) {
+    case Convex::kPoint:
+      return Eigen::Vector3d::Zero();
+    case Convex::kSegment:
+      return Eigen::Vector3d(0, 0, d.z() >= 0 ? c.half.z() : -c.half.z());
+    case Convex::kBox:
+      return Eigen::Vector3d(d.x() >= 0 ? c.half.x() : -c.half.x(),
+                             d.y() >= 0 ? c.half.y() : -c.half.y(),
+                             d.z() >= 0 ? c.half.z() : -c.half.z());
+    default:
+      return c.CoreSupport(d);
+  }
+}
+
 /// The support of a convex shape placed by X (world = X * core).
 inline Eigen::Vector3d PlacedSupport(const PlacedConvex& p, const Eigen::Vector3d& d) {
-  return p.X * p.shape->CoreSupport(p.X.linear().transpose() * d);
+  return p.X * CoreSupport(*p.shape, p.X.linear().transpose() * d);
 }
 
 }  // namespace graspx::geometry::internal

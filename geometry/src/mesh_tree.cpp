@@ -48,8 +48,8 @@ bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& l
   const Vector3d d = 0.5 * (lo + hi) - a.X.translation();
   const double dn = d.norm();
   if (!(dn > 0)) return false;
-  const Vector3d p =
-      a.X * a.shape->CoreSupport(a.X.linear().transpose() * d) + (a.shape->margin / dn) * d;
+  const Vector3d p = a.X * internal::CoreSupport(*a.shape, a.X.linear().transpose() * d) +
+                     (a.shape->margin / dn) * d;
   return PointBoxDistance(p, lo, hi) < threshold - kRounding;
 }
 /// A certified lower bound on the distance between the placed shape `a` and
@@ -59,8 +59,10 @@ bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& l
 double SlabGap(const PlacedConvex& a, const Vector3d& n, double lo, double hi) {
   const Vector3d n_S = a.X.linear().transpose() * n;
   const double offset = n.dot(a.X.translation());
-  const double above = n_S.dot(a.shape->CoreSupport(-n_S)) + offset - hi;  // min of n . x - hi
-  const double below = lo - n_S.dot(a.shape->CoreSupport(n_S)) - offset;   // lo - max of n . x
+  const double above =
+      n_S.dot(internal::CoreSupport(*a.shape, -n_S)) + offset - hi;  // min of n . x - hi
+  const double below =
+      lo - n_S.dot(internal::CoreSupport(*a.shape, n_S)) - offset;  // lo - max of n . x
   return std::max(above, below) - a.shape->margin;
 }
 
