@@ -58,6 +58,8 @@ class Closing {
     for (int k = 0; k < n_dofs; ++k)
       active_[k] = grasp.closing_speed(k) > 0 && s_.dofs(k) < hand_.dof(k).upper;
     blocked_.assign(hand_.num_links(), false);
+    has_geometry_.assign(hand_.num_links(), false);
+    for (int l = 0; l < hand_.num_links(); ++l) has_geometry_[l] = !m.links[l].convex.empty();
     joint_rate_.assign(hand_.num_joints(), 0.0);
     link_rate_.assign(hand_.num_links(), 0.0);
     object_gap_.assign(hand_.num_links(), LazyGap{});
@@ -85,7 +87,7 @@ class Closing {
 
  private:
   bool AnyActive() const {
-    return std::any_of(active_.begin(), active_.end(), [](bool a) { return a; });
+    return std::any_of(active_.begin(), active_.end(), [](char a) { return a != 0; });
   }
 
   bool Held(int k, std::size_t c) const {
@@ -144,9 +146,7 @@ class Closing {
     return lowest_z_[l];
   }
 
-  bool Moving(int l) const {
-    return link_rate_[l] > 0 && !blocked_[l] && !m_.links[l].convex.empty();
-  }
+  bool Moving(int l) const { return link_rate_[l] > 0 && !blocked_[l] && has_geometry_[l]; }
 
   /// Stops what a blocked link stops: every DOF moving it, except that a
   /// breakaway DOF whose proximal link (and not a distal one) is blocked
@@ -326,8 +326,11 @@ class Closing {
   const hands::GraspType& grasp_;
   SimState& s_;
   const double tol_;
-  std::vector<bool> active_;  // per DOF
-  std::vector<bool> blocked_;
+  // Flags as char, not std::vector<bool>: Moving() runs for every link and
+  // pair several times per iteration.
+  std::vector<char> active_;  // per DOF
+  std::vector<char> blocked_;
+  std::vector<char> has_geometry_;  // per link: it has collision shapes
   std::vector<double> joint_rate_, link_rate_;
   std::vector<LazyGap> object_gap_;
   std::vector<LazyGap> pair_gap_;
