@@ -12,26 +12,13 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include "bullet_shapes.h"
+#include "fixup_world.h"
 
 namespace graspx::dynamics {
 
 namespace {
 
-/// The multibody world with the contact fix-up between collision detection
-/// and the solver.
-class MultiBodyGraspWorld : public btMultiBodyDynamicsWorld {
- public:
-  MultiBodyGraspWorld(btDispatcher* d, btBroadphaseInterface* b, btMultiBodyConstraintSolver* s,
-                      btCollisionConfiguration* c, std::function<void()> fixup)
-      : btMultiBodyDynamicsWorld(d, b, s, c), fixup_(std::move(fixup)) {}
-  void performDiscreteCollisionDetection() override {
-    btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
-    fixup_();
-  }
-
- private:
-  std::function<void()> fixup_;
-};
+using MultiBodyGraspWorld = FixupWorld<btMultiBodyDynamicsWorld, btMultiBodyConstraintSolver>;
 
 btQuaternion BtQuat(const Eigen::Matrix3d& R) {
   const Eigen::Quaterniond q(R);

@@ -12,6 +12,7 @@
 
 #include "bullet_multibody.h"
 #include "bullet_shapes.h"
+#include "fixup_world.h"
 #include "graspx/hands/kinematics.h"
 #include "graspx/planner/materials.h"
 
@@ -81,8 +82,6 @@ struct HandBody {
   std::vector<int> child_links;               // compound child index -> link
   std::vector<int> links;                     // the links of the body
 };
-
-class GraspWorld;
 
 /// What the pair cull of one scene needs besides the shapes' bounds.
 struct CullRules {
@@ -340,21 +339,7 @@ struct BulletScene::Impl {
 
 namespace {
 
-/// The dynamics world with the contact fix-up between collision detection
-/// and the solver.
-class GraspWorld : public btDiscreteDynamicsWorld {
- public:
-  GraspWorld(btDispatcher* d, btBroadphaseInterface* b, btConstraintSolver* s,
-             btCollisionConfiguration* c, std::function<void()> fixup)
-      : btDiscreteDynamicsWorld(d, b, s, c), fixup_(std::move(fixup)) {}
-  void performDiscreteCollisionDetection() override {
-    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
-    fixup_();
-  }
-
- private:
-  std::function<void()> fixup_;
-};
+using GraspWorld = FixupWorld<btDiscreteDynamicsWorld, btConstraintSolver>;
 
 }  // namespace
 
