@@ -1,6 +1,7 @@
 #include "graspx/hands/kinematics.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,14 @@ void CheckSize(const HandModel& hand, const Eigen::VectorXd& v, int expected, co
                                 std::to_string(v.size()) + " values, expected " +
                                 std::to_string(expected));
 }
+
+/// The child link's pose across a joint at angle q (rad), from the parent
+/// link's X_HP: the one expression of ForwardKinematics and its update.
+Eigen::Isometry3d ChildPose(const Joint& joint, const Eigen::Isometry3d& X_HP, double q) {
+  return X_HP * joint.X_PJ * Eigen::AngleAxisd(q, joint.axis_J);
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
 }  // namespace
 
@@ -65,10 +74,29 @@ std::vector<Eigen::Isometry3d> ForwardKinematics(const HandModel& hand,
   std::vector<Eigen::Isometry3d> X_HL(hand.num_links(), Eigen::Isometry3d::Identity());
   for (int j = 0; j < hand.num_joints(); ++j) {
     const Joint& joint = hand.joint(j);
-    X_HL[joint.child_link] =
-        X_HL[joint.parent_link] * joint.X_PJ * Eigen::AngleAxisd(q_joints[j], joint.axis_J);
+    X_HL[joint.child_link] = ChildPose(joint, X_HL[joint.parent_link], q_joints[j]);
   }
   return X_HL;
+}
+
+void UpdateForwardKinematics(const HandModel& hand, const Eigen::VectorXd& q_joints,
+                             const Eigen::VectorXd& q_last, std::vector<Eigen::Isometry3d>* X_HL,
+                             std::vector<char>* changed) {
+  CheckSize(hand, q_joints, hand.num_joints(), "joint vector");
+  CheckSize(hand, q_last, hand.num_joints(), "previous joint vector");
+  if (static_cast<int>(X_HL->size()) != hand.num_links())
+    throw std::invalid_argument("UpdateForwardKinematics: " + std::to_string(X_HL->size()) +
+                                " link poses for hand '" + hand.name() + "', expected " +
+                                std::to_string(hand.num_links()));
+  changed->assign(hand.num_links(), 0);
+  // Joints are in topological order: a parent's flag is final before its
+  // children are looked at.
+  for (int j = 0; j < hand.num_joints(); ++j) {
+    const Joint& joint = hand.joint(j);
+    if (!(*changed)[joint.parent_link] && SameBits(q_joints[j], q_last[j])) continue;
+    (*X_HL)[joint.child_link] = ChildPose(joint, (*X_HL)[joint.parent_link], q_joints[j]);
+    (*changed)[joint.child_link] = 1;
+  }
 }
 
 std::vector<Eigen::Vector3d> FingertipPositions(const HandModel& hand,

@@ -10,8 +10,6 @@
 namespace graspx::planner::internal {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 }  // namespace
 
 void SimState::Update(const SimModel& model) {
@@ -21,21 +19,11 @@ void SimState::Update(const SimModel& model) {
   const bool all =
       !fk.valid || fk.q.size() != q.size() || static_cast<int>(fk.X_HL.size()) != n_links;
   if (all) {
-    fk.X_HL.assign(n_links, Isometry3d::Identity());
+    fk.X_HL = hands::ForwardKinematics(hand, q);
     fk.X_OL.resize(n_links);
     fk.changed.assign(n_links, 1);
   } else {
-    std::fill(fk.changed.begin(), fk.changed.end(), 0);
-  }
-  // hands::ForwardKinematics (SimModel::LinkPoses), joint by joint in the
-  // same order and with the same expression, for the links whose chain
-  // changed.
-  for (int j = 0; j < hand.num_joints(); ++j) {
-    const hands::Joint& joint = hand.joint(j);
-    if (!all && !fk.changed[joint.parent_link] && SameBits(q[j], fk.q[j])) continue;
-    fk.X_HL[joint.child_link] =
-        fk.X_HL[joint.parent_link] * joint.X_PJ * Eigen::AngleAxisd(q[j], joint.axis_J);
-    fk.changed[joint.child_link] = 1;
+    hands::UpdateForwardKinematics(hand, q, fk.q, &fk.X_HL, &fk.changed);
   }
   const bool hand_moved = all || std::memcmp(fk.X_OH.data(), X_OH.data(), sizeof(double) * 16) != 0;
   for (int l = 0; l < n_links; ++l) {

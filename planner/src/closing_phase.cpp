@@ -259,6 +259,7 @@ class Closing {
     // of the pairs' own scan from dt (the same first pair, the same value).
     double link_min = 0.0, pair_min = 0.0;
     int link_arg = -1, pair_arg = -1;
+    int pair_position = -1;  // pair_arg's position in moving_pairs_
     auto scan_links = [&] {
       link_min = dt;
       link_arg = -1;
@@ -278,7 +279,7 @@ class Closing {
       if (i >= 0 && pair_tree_.time[1] < dt) {
         pair_min = pair_tree_.time[1];
         pair_arg = static_cast<int>(moving_pairs_[i]);
-        pair_tree_position_ = i;
+        pair_position = i;
       }
     };
     pair_tree_.Build(moving_pairs_, pair_time_);
@@ -293,7 +294,7 @@ class Closing {
       } else if (pair_first && !pair_gap_[pair_arg].fresh) {
         RefreshPair(pair_arg);
         pair_time_[pair_arg] = PairTime(pair_arg);
-        pair_tree_.Update(pair_tree_position_, pair_time_[pair_arg]);
+        pair_tree_.Update(pair_position, pair_time_[pair_arg]);
         scan_pairs();
       } else {
         return pair_first ? pair_min : link_min;
@@ -341,8 +342,7 @@ class Closing {
   std::vector<double> pair_time_;   // per moving pair: PairTime
   std::vector<int> moving_links_;   // TimeStep's constraints
   std::vector<std::size_t> moving_pairs_;
-  LeastTime pair_tree_;          // over pair_time_ of moving_pairs_
-  int pair_tree_position_ = -1;  // the position of TimeStep's pair_arg in moving_pairs_
+  LeastTime pair_tree_;  // over pair_time_ of moving_pairs_
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "graspx/hands/kinematics.h"
 
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -207,11 +208,54 @@ TEST(Kinematics, ForwardKinematicsComposesJointRotation) {
   EXPECT_TRUE(before[index].isApprox(after[index], 1e-15));
 }
 
+/// Whether `link` lies on or below `joint`'s child link (its chain has the joint).
+bool BelowJoint(const HandModel& hand, int link, int joint) {
+  for (int l = link; hand.link(l).parent_joint >= 0;
+       l = hand.joint(hand.link(l).parent_joint).parent_link)
+    if (hand.link(l).parent_joint == joint) return true;
+  return false;
+}
+
+TEST(Kinematics, UpdatedForwardKinematicsEqualsTheFullOneBitForBit) {
+  // Each step changes one joint (or none, or all): the update recomputes
+  // exactly the links below the changed joints and gives the same bits as
+  // ForwardKinematics.
+  for (const std::string& name : BuiltinHandNames()) {
+    const HandModel& hand = BuiltinHand(name);
+    Eigen::VectorXd q_last = Eigen::VectorXd::Constant(hand.num_joints(), 0.1);
+    std::vector<Eigen::Isometry3d> X_HL = ForwardKinematics(hand, q_last);
+    std::vector<char> changed;
+    for (int step = -2; step < hand.num_joints(); ++step) {
+      Eigen::VectorXd q = q_last;
+      if (step == -1) q.array() += 0.01;  // every joint
+      if (step >= 0) q[step] += 0.3 * std::sin(step + 1.0);
+      UpdateForwardKinematics(hand, q, q_last, &X_HL, &changed);
+      const std::vector<Eigen::Isometry3d> full = ForwardKinematics(hand, q);
+      for (int l = 0; l < hand.num_links(); ++l) {
+        EXPECT_EQ(0, std::memcmp(X_HL[l].data(), full[l].data(), sizeof(double) * 16))
+            << name << " step " << step << " link " << l;
+        const bool expected = step == -1  ? hand.link(l).parent_joint >= 0
+                              : step >= 0 ? BelowJoint(hand, l, step)
+                                          : false;
+        EXPECT_EQ(expected, changed[l] != 0) << name << " step " << step << " link " << l;
+      }
+      q_last = q;
+    }
+  }
+}
+
 TEST(Kinematics, WrongSizesThrow) {
   const HandModel& hand = BuiltinHand("barrett");
   EXPECT_THROW(ForwardKinematics(hand, Eigen::VectorXd::Zero(3)), std::invalid_argument);
   EXPECT_THROW(JointPositions(hand, Eigen::VectorXd::Zero(5)), std::invalid_argument);
   EXPECT_THROW(ClampDofs(hand, Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  std::vector<Eigen::Isometry3d> X_HL(hand.num_links());
+  std::vector<char> changed;
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(hand.num_joints());
+  EXPECT_THROW(UpdateForwardKinematics(hand, q, Eigen::VectorXd::Zero(3), &X_HL, &changed),
+               std::invalid_argument);
+  X_HL.pop_back();
+  EXPECT_THROW(UpdateForwardKinematics(hand, q, q, &X_HL, &changed), std::invalid_argument);
   EXPECT_THROW(
       PointJacobian(hand, Eigen::VectorXd::Zero(hand.num_joints()), 99, Eigen::Vector3d::Zero()),
       std::invalid_argument);

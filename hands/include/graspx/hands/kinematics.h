@@ -39,6 +39,16 @@ Eigen::VectorXd ClampJoints(const HandModel& hand, const Eigen::VectorXd& q_join
 std::vector<Eigen::Isometry3d> ForwardKinematics(const HandModel& hand,
                                                  const Eigen::VectorXd& q_joints);
 
+/// ForwardKinematics in place: X_HL holds ForwardKinematics(hand, q_last);
+/// afterwards it holds ForwardKinematics(hand, q_joints), bit for bit, with
+/// only the links recomputed whose chain has a joint value that changed
+/// (bitwise) since q_last: changed[l] = 1 for those, 0 for the others (a
+/// blocked finger of the closing keeps its poses). Throws
+/// std::invalid_argument on a wrong size of q_joints, q_last or X_HL.
+void UpdateForwardKinematics(const HandModel& hand, const Eigen::VectorXd& q_joints,
+                             const Eigen::VectorXd& q_last, std::vector<Eigen::Isometry3d>* X_HL,
+                             std::vector<char>* changed);
+
 /// Fingertip positions p_HT (m) in H, one per HandModel::fingertips().
 std::vector<Eigen::Vector3d> FingertipPositions(const HandModel& hand,
                                                 const Eigen::VectorXd& q_joints);
