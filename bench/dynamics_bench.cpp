@@ -4,7 +4,10 @@
 // exactly 5 s: approach + closing + settle, with close_time chosen so that
 // the total is 5 s. Counters: sim_time, realtime_factor (sim s / wall s).
 // The *MultiBody variants run the same grasps with the reduced-coordinate
-// hand (DynamicOptions::hand_dynamics = kMultiBody, docs/dynamics.md).
+// hand (DynamicOptions::hand_dynamics = kMultiBody, docs/dynamics.md); the
+// *Step2500us variants with GraspIt!'s default dynamics step, 2.5 ms
+// (World::dynamicsTimeStep), instead of graspx's 1 ms (docs/dynamics.md,
+// "Solver settings": not the default).
 #include <chrono>
 #include <string>
 
@@ -24,7 +27,8 @@ volatile double g_sink = 0.0;
 void RunGrasp(benchmark::State& state, const objects::Object& object, double theta, double phi,
               double psi, const std::string& hand_name = "barrett",
               const std::string& grasp_name = "wrap",
-              dynamics::HandDynamics hand_dynamics = dynamics::HandDynamics::kRigidBodies) {
+              dynamics::HandDynamics hand_dynamics = dynamics::HandDynamics::kRigidBodies,
+              double step = dynamics::DynamicOptions{}.step) {
   const auto& hand = hands::BuiltinHand(hand_name);
   const auto& grasp = hand.FindGraspType(grasp_name);
   const planner::GraspSimulator sim(object, hand);
@@ -36,6 +40,7 @@ void RunGrasp(benchmark::State& state, const objects::Object& object, double the
   // Calibrate the closing time so that one execution simulates 5 s.
   dynamics::DynamicOptions opt;
   opt.hand_dynamics = hand_dynamics;
+  opt.step = step;
   opt.close_time = 0.0;
   opt.settle_time = 0.0;
   const double approach = dynamics::ExecuteGrasp(sim, grasp, X, 0.0, opt).sim_time;
@@ -83,6 +88,13 @@ void BM_BarrettWrapRiceBox5sMultiBody(benchmark::State& state) {
 }
 BENCHMARK(BM_BarrettWrapRiceBox5sMultiBody)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+void BM_BarrettWrapRiceBox5sStep2500us(benchmark::State& state) {
+  static const objects::Object box = objects::LoadObject("rice_box");
+  RunGrasp(state, box, M_PI / 2, 10 * 2 * M_PI / 17, 0.0, "barrett", "wrap",
+           dynamics::HandDynamics::kRigidBodies, 2.5e-3);
+}
+BENCHMARK(BM_BarrettWrapRiceBox5sStep2500us)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 void BM_BarrettWrapYcbMug5s(benchmark::State& state) {
   static const objects::Object mug =
       objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
@@ -119,6 +131,14 @@ void BM_RobonautThumbWrapYcbMug5sMultiBody(benchmark::State& state) {
            "thumb_wrap", dynamics::HandDynamics::kMultiBody);
 }
 BENCHMARK(BM_RobonautThumbWrapYcbMug5sMultiBody)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+void BM_RobonautThumbWrapYcbMug5sStep2500us(benchmark::State& state) {
+  static const objects::Object mug =
+      objects::LoadObject(std::string(GRASPX_YCB_DIR) + "/mug/025_mug_google_16k_textured.obj");
+  RunGrasp(state, mug, 0.785398163397448, 0.369599135716446, 0.698131700797732, "robonaut",
+           "thumb_wrap", dynamics::HandDynamics::kRigidBodies, 2.5e-3);
+}
+BENCHMARK(BM_RobonautThumbWrapYcbMug5sStep2500us)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 
