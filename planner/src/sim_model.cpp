@@ -38,6 +38,15 @@ bool IsUpstream(const hands::HandModel& hand, int up, int l) {
   return false;
 }
 
+/// An upper bound on how far a point within `radius` of the origin of S
+/// moves from X_OA * p_S to X_OB * p_S (m): |t_B - t_A| + |R_B - R_A|_F
+/// radius, enlarged by 1e-9 relative and 1e-12 m for its own rounding.
+double ShapeMotionBound(const Isometry3d& X_OA, const Isometry3d& X_OB, double radius) {
+  const double moved = (X_OB.translation() - X_OA.translation()).norm() +
+                       (X_OB.linear() - X_OA.linear()).norm() * radius;
+  return moved * (1 + 1e-9) + 1e-12;
+}
+
 }  // namespace
 
 SimModel::SimModel(const objects::Object& obj, const hands::HandModel& h,
@@ -75,6 +84,7 @@ SimModel::SimModel(const objects::Object& obj, const hands::HandModel& h,
     for (const auto& shape : link.collision) {
       lg.convex.push_back(geometry::ConvexOf(shape));
       lg.shapes.push_back(shape);
+      lg.radius.push_back(lg.convex.back().BoundingRadius());
       lg.extent =
           std::max(lg.extent, shape.X_FS.translation().norm() + geometry::BoundingRadius(shape));
     }
@@ -179,8 +189,12 @@ geometry::Distance SimModel::MeshDistance(const geometry::PlacedConvex& shape, S
 }
 
 bool SimModel::KnownApart(int link, int s, const Isometry3d& X_OL, const ShapeQuery& last) const {
-  return last.valid && last.result.lower_bound >= options.contact_tolerance + 1e-6 &&
-         SamePose(last.X_OS, X_OL * links[link].shapes[s].X_FS);
+  const double apart = options.contact_tolerance + 1e-6;
+  if (!last.valid || !(last.result.lower_bound >= apart)) return false;
+  const Isometry3d X_OS = X_OL * links[link].shapes[s].X_FS;
+  if (SamePose(last.X_OS, X_OS)) return true;
+  return last.result.lower_bound - ShapeMotionBound(last.X_OS, X_OS, links[link].radius[s]) >=
+         apart;
 }
 
 LinkDistance SimModel::ObjectDistance(int link, const Isometry3d& X_OL, int* queries,

@@ -49,6 +49,7 @@ using LinkQueries = std::vector<ShapeQuery>;
 struct LinkGeometry {
   std::vector<geometry::Convex> convex;  // one per shape
   std::vector<geometry::Shape> shapes;   // in L
+  std::vector<double> radius;            // per shape: ball about its origin S holding it (m)
   double extent = 0.0;                   // ball about the link origin holding its shapes (m)
 };
 
@@ -105,11 +106,13 @@ struct SimModel {
   /// (at most the distance) would be too.
   geometry::Distance MeshDistance(const geometry::PlacedConvex& shape, ShapeQuery* last,
                                   double moved, int* queries) const;
-  /// True when `last`, made at bitwise the pose of shape `shape` of link
-  /// `link` at X_OL, certifies that the shape is more than the contact
-  /// tolerance plus 1 um from the mesh: its exact distance (whose lower
-  /// bound is within GJK's 1e-9 m of the distance) is then at least the
-  /// tolerance too.
+  /// True when `last`, a query of shape `shape` of link `link`, certifies
+  /// that the shape at X_OL is more than the contact tolerance plus 1 um from
+  /// the mesh: its exact distance (whose lower bound is within GJK's 1e-9 m
+  /// of the distance) is then at least the tolerance too. At bitwise the
+  /// query's pose its lower bound must exceed that; at another pose, its
+  /// lower bound less a bound on how far a point of the shape moved between
+  /// the two poses (ShapeMotionBound).
   bool KnownApart(int link, int shape, const Isometry3d& X_OL, const ShapeQuery& last) const;
   /// Lowest z_O of the link (the table is z_O = 0).
   double LowestZ(int link, const Isometry3d& X_OL) const;
