@@ -24,15 +24,28 @@ struct GjkVertex {
 /// tetrahedron. Defined in convex.cpp.
 bool ClosestOnSimplex(std::array<GjkVertex, 4>& s, int& n, std::array<double, 4>& lambda);
 
+/// A stop test that never stops: GjkDistance runs to convergence.
+struct NeverStop {
+  bool operator()(double /*lower*/, double /*vn*/) const { return false; }
+};
+
 /// ConvexDistance between A (core support `support_a`, world points, its
 /// origin `origin_a`, margin `margin_a`) and B likewise. A support function
 /// maps a direction (world) to a support point of the core (world). The
 /// arithmetic is that of ConvexDistance for any supports that return the
 /// same points.
-template <class SupportA, class SupportB>
+///
+/// `stop(lower, vn)` is asked once per iteration with the cores' certified
+/// lower bound so far (`lower`, never decreasing) and the norm of the
+/// current closest point (`vn`, at least the cores' distance), both before
+/// the margins are subtracted. When it returns true the iteration ends and
+/// GjkDistance returns a default Distance with `*stopped` set: for callers
+/// that only need a yes/no answer which the bounds already decide. Until
+/// it does, the arithmetic is the same as without a stop test.
+template <class SupportA, class SupportB, class Stop = NeverStop>
 Distance GjkDistance(const Eigen::Vector3d& origin_a, double margin_a, const SupportA& support_a,
                      const Eigen::Vector3d& origin_b, double margin_b, const SupportB& support_b,
-                     double tolerance) {
+                     double tolerance, const Stop& stop = {}, bool* stopped = nullptr) {
   using Eigen::Vector3d;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::array<GjkVertex, 4> s;
@@ -61,6 +74,10 @@ Distance GjkDistance(const Eigen::Vector3d& origin_a, double margin_a, const Sup
     }
     const GjkVertex w = support(-v);
     lower = std::max(lower, v.dot(w.w) / vn);
+    if (stop(lower, vn)) {
+      *stopped = true;
+      return Distance{};
+    }
     // Converged to tolerance (callers need the distance refined, not only
     // certified positive).
     if (vn - lower <= tolerance) break;

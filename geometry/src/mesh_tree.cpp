@@ -116,8 +116,11 @@ struct LocalCore {
 };
 
 /// The exact distance between the placed shape `a` and a triangle of the
-/// mesh (ConvexDistance with the triangle placed at the identity).
-Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri) {
+/// mesh (ConvexDistance with the triangle placed at the identity), unless
+/// `stop` ends the iteration (internal::GjkDistance).
+template <class Stop = internal::NeverStop>
+Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri,
+                          const Stop& stop = {}, bool* stopped = nullptr) {
   const Vector3d zero = Vector3d::Zero();
   return internal::GjkDistance(
       a.X.translation(), a.shape->margin,
@@ -135,12 +138,15 @@ Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& 
         }
         return Vector3d(tri[best] + zero);
       },
-      1e-9);
+      1e-9, stop, stopped);
 }
 
 /// The certified lower bound of ConvexDistance(a, box, 1e-6) for the
-/// axis-aligned box of half extents `half` centred at `centre`.
-Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d& centre) {
+/// axis-aligned box of half extents `half` centred at `centre`, unless
+/// `stop` ends the iteration (internal::GjkDistance).
+template <class Stop>
+Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d& centre,
+                     const Stop& stop, bool* stopped) {
   return internal::GjkDistance(
       a.X.translation(), a.shape->margin,
       [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, centre, 0.0,
@@ -151,7 +157,7 @@ Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d
                                  d.z() >= 0 ? half.z() : -half.z()) +
                         centre);
       },
-      1e-6);
+      1e-6, stop, stopped);
 }
 
 }  // namespace
@@ -215,6 +221,7 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
   double best_upper = cutoff;
   double best_lower = cutoff;
   const double keep = 1.0 - slack;
+  const double margin = a.shape->margin;
   const LocalCore core(a);
   // Nodes to visit with their box distance from the shape's bounds.
   struct Pending {
@@ -232,8 +239,28 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
         !SurelyCloser(a, best, node.lo, node.hi, keep * best_upper)) {
       // The shape's axis-aligned box is loose for rotated shapes: bound the
       // node by the exact distance between the shape and the node's box.
-      const Distance db = BoxDistance(a, 0.5 * (node.hi - node.lo), 0.5 * (node.hi + node.lo));
-      if (!db.intersecting) dn = std::max(dn, db.lower_bound);
+      // Its iteration stops once its bounds decide the pruning: a lower
+      // bound certainly beyond the best distance prunes the node as the
+      // converged one would (and neither can be the result's lower bound);
+      // a distance certainly below the threshold cannot prune it.
+      const double prune_above = std::max(best_upper, 0.0) + kCertain;
+      const double descend_below = keep * best_upper - kCertain;
+      double stop_lower = -kInf;
+      bool stopped = false;
+      const Distance db = BoxDistance(
+          a, 0.5 * (node.hi - node.lo), 0.5 * (node.hi + node.lo),
+          [&](double lower, double vn) {
+            if (lower - margin >= prune_above) {
+              stop_lower = lower - margin;
+              return true;
+            }
+            return vn - margin < descend_below;
+          },
+          &stopped);
+      if (stopped)
+        dn = std::max(dn, stop_lower);
+      else if (!db.intersecting)
+        dn = std::max(dn, db.lower_bound);
     }
     if (dn >= keep * best_upper) {
       best_lower = std::min(best_lower, dn);
@@ -255,7 +282,13 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
             SlabGap(a, slab.n, slab.lo, slab.hi) >= best_upper + kCertain) {
           continue;
         }
-        const Distance d = TriangleDistance(a, tris_[t]);
+        // Nor does one whose GJK certifies that on the way.
+        const double lose_above = std::max(best_upper, 0.0) + kCertain;
+        bool stopped = false;
+        const Distance d = TriangleDistance(
+            a, tris_[t], [&](double lower, double) { return lower - margin >= lose_above; },
+            &stopped);
+        if (stopped) continue;
         best_lower = std::min(best_lower, d.lower_bound);
         if (d.distance < best_upper || (d.intersecting && !best.intersecting)) {
           best_upper = d.distance;
@@ -288,6 +321,9 @@ std::vector<int> MeshTree::TrianglesWithin(const PlacedConvex& a, double distanc
   if (nodes_.empty()) return out;
   Vector3d lo, hi;
   Bounds(a, &lo, &hi);
+  const double margin = a.shape->margin;
+  const double far = std::max(distance, 0.0) + kCertain;
+  const LocalCore core(a);
   std::vector<int> stack = {0};
   while (!stack.empty()) {
     const Node& node = nodes_[stack.back()];
@@ -301,8 +337,24 @@ std::vector<int> MeshTree::TrianglesWithin(const PlacedConvex& a, double distanc
     for (int i = node.begin; i < node.end; ++i) {
       const int t = order_[i];
       if (AabbDistance(lo, hi, tri_lo_[t], tri_hi_[t]) > distance) continue;
-      const Distance d = TriangleDistance(a, tris_[t]);
-      if (d.intersecting || d.lower_bound <= distance) out.push_back(t);
+      // Certainly farther (by more than GJK's tolerance): its GJK lower
+      // bound would be above `distance` too.
+      const Slab& slab = tri_slab_[t];
+      if (core.TriangleGap(tris_[t]) >= far || SlabGap(a, slab.n, slab.lo, slab.hi) >= far)
+        continue;
+      // The GJK stops once its bounds decide the answer: a lower bound
+      // certainly above `distance`, or a distance certainly below it (the
+      // converged lower bound is at most the distance).
+      bool stopped = false, within = false;
+      const Distance d = TriangleDistance(
+          a, tris_[t],
+          [&](double lower, double vn) {
+            if (lower - margin >= far) return true;
+            within = vn - margin <= distance - kCertain;
+            return within;
+          },
+          &stopped);
+      if (stopped ? within : (d.intersecting || d.lower_bound <= distance)) out.push_back(t);
     }
   }
   std::sort(out.begin(), out.end());

@@ -172,9 +172,9 @@ TEST(MeshTree, MatchesBruteForceOverTriangles) {
 }
 
 TEST(MeshTree, MatchesBruteForceNearACurvedSurface) {
-  // Shapes 0.02-5 mm outside a triangulated sphere, where the oriented node
-  // boxes and the early-exit GJKs decide most: the exact query against every
-  // triangle, the slack query's ratio.
+  // Shapes 0.02-5 mm outside a triangulated sphere, where the early-exit
+  // GJKs decide most: the exact query and the triangles within a distance
+  // against every triangle, the slack query's ratio.
   const TriangleMesh sphere = Triangulate(Sphere(0.05), 64);
   const MeshTree tree(sphere.vertices, sphere.triangles);
   std::vector<Convex> tris;
@@ -196,9 +196,21 @@ TEST(MeshTree, MatchesBruteForceNearACurvedSurface) {
             X.linear() * shape.CoreSupport(-(X.linear().transpose() * u)) - shape.margin * u;
         X.translation() = (0.05 + gap - u.dot(low)) * u;
         double brute = 1e9;
+        std::vector<Distance> to_tri;
         for (const Convex& tri : tris) {
-          brute =
-              std::min(brute, ConvexDistance({&shape, X}, {&tri, Isometry3d::Identity()}).distance);
+          to_tri.push_back(ConvexDistance({&shape, X}, {&tri, Isometry3d::Identity()}));
+          brute = std::min(brute, to_tri.back().distance);
+        }
+        // The triangles within thresholds about the gap, where the GJKs'
+        // early stops decide both ways: those of the brute-force lower bounds.
+        for (const double within : {0.5 * gap, gap, 1.5 * gap, 3 * gap}) {
+          std::vector<int> expected;
+          for (std::size_t i = 0; i < to_tri.size(); ++i) {
+            if (to_tri[i].intersecting || to_tri[i].lower_bound <= within)
+              expected.push_back(static_cast<int>(i));
+          }
+          EXPECT_EQ(tree.TrianglesWithin({&shape, X}, within), expected)
+              << shape.kind << " gap " << gap << " within " << within;
         }
         const Distance d = tree.Query({&shape, X});
         EXPECT_NEAR(d.distance, brute, 1e-12) << shape.kind << " gap " << gap;
