@@ -26,14 +26,26 @@ void SimState::Update(const SimModel& model) {
     hands::UpdateForwardKinematics(hand, q, fk.q, &fk.X_HL, &fk.changed);
   }
   const bool hand_moved = all || std::memcmp(fk.X_OH.data(), X_OH.data(), sizeof(double) * 16) != 0;
+  // X_OL[l] keeps its last value when neither X_OH (which Translate moves
+  // with it) nor the link's chain changed since the last Update.
+  shape_poses_.resize(n_links);
   for (int l = 0; l < n_links; ++l) {
-    if (hand_moved || fk.changed[l]) fk.X_OL[l] = X_OH * fk.X_HL[l];
+    if (hand_moved || fk.changed[l]) {
+      fk.X_OL[l] = X_OH * fk.X_HL[l];
+      shape_poses_[l].valid = false;
+    }
   }
   fk.q = q;
   fk.X_OH = X_OH;
   fk.valid = true;
   X_OL = fk.X_OL;
   last_queries.resize(X_OL.size());
+}
+
+void SimState::Translate(const Vector3d& p_O) {
+  X_OH.translation() += p_O;
+  for (auto& X : X_OL) X.translation() += p_O;
+  for (auto& p : shape_poses_) p.valid = false;
 }
 
 ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel, SimState* s,
@@ -44,8 +56,8 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
   std::vector<LazyGap> gap(n_links, LazyGap{kInf, 0.0, false});
   for (int l = 0; l < n_links; ++l) {
     if (m.links[l].convex.empty()) continue;
-    gap[l] = {m.ObjectDistance(l, s->X_OL[l], &s->queries, &s->last_queries[l]).distance, 0.0,
-              true};
+    gap[l] = {m.ObjectDistance(l, s->ShapePoses(m, l), &s->queries, &s->last_queries[l]).distance,
+              0.0, true};
     if (gap[l].dist <= 0) return ApproachEnd::kInside;
   }
   const double table_rate = m.options.table ? std::max(0.0, -dir_O.z()) : 0.0;
@@ -68,23 +80,22 @@ ApproachEnd Approach(const SimModel& m, const Vector3d& dir_O, double max_travel
         break;
       }
       // Every point of the hand moved by exactly gap[arg].moved since.
-      gap[arg] = {
-          m.ObjectDistance(arg, s->X_OL[arg], &s->queries, &s->last_queries[arg], gap[arg].moved)
-              .distance,
-          0.0, true};
+      gap[arg] = {m.ObjectDistance(arg, s->ShapePoses(m, arg), &s->queries, &s->last_queries[arg],
+                                   gap[arg].moved)
+                      .distance,
+                  0.0, true};
     }
     if (d_min < tol) return ApproachEnd::kTouched;
     double step = d_min - 0.5 * tol;
     if (table_rate > 0) {
       double z = kInf;
-      for (int l = 0; l < n_links; ++l) z = std::min(z, m.LowestZ(l, s->X_OL[l]));
+      for (int l = 0; l < n_links; ++l) z = std::min(z, m.LowestZ(l, s->ShapePoses(m, l)));
       if (z < tol) return ApproachEnd::kTable;
       step = std::min(step, (z - 0.5 * tol) / table_rate);
     }
     if (*travel + step > max_travel) return ApproachEnd::kPassed;
     *travel += step;
-    s->X_OH.translation() += step * dir_O;
-    for (auto& X : s->X_OL) X.translation() += step * dir_O;
+    s->Translate(step * dir_O);
     for (auto& g : gap) {
       g.moved += step;
       g.fresh = false;

@@ -58,6 +58,7 @@ class Closing {
     for (int k = 0; k < n_dofs; ++k)
       active_[k] = grasp.closing_speed(k) > 0 && s_.dofs(k) < hand_.dof(k).upper;
     blocked_.assign(hand_.num_links(), false);
+    moving_.assign(hand_.num_links(), false);
     has_geometry_.assign(hand_.num_links(), false);
     for (int l = 0; l < hand_.num_links(); ++l) has_geometry_[l] = !m.links[l].convex.empty();
     joint_rate_.assign(hand_.num_joints(), 0.0);
@@ -134,19 +135,21 @@ class Closing {
       double r = 0.0;
       for (int j : m_.link_ancestors[l]) r += joint_rate_[j] * m_.rho[j][l];
       link_rate_[l] = r;
+      moving_[l] = r > 0 && !blocked_[l] && has_geometry_[l];
     }
   }
 
   /// LowestZ of link l at the current poses, computed once per pose.
   double LowestZ(int l) {
     if (lowest_z_pose_[l] != pose_) {
-      lowest_z_[l] = m_.LowestZ(l, s_.X_OL[l]);
+      lowest_z_[l] = m_.LowestZ(l, s_.ShapePoses(m_, l));
       lowest_z_pose_[l] = pose_;
     }
     return lowest_z_[l];
   }
 
-  bool Moving(int l) const { return link_rate_[l] > 0 && !blocked_[l] && has_geometry_[l]; }
+  /// The link moves (a positive rate), is not blocked and has shapes.
+  bool Moving(int l) const { return moving_[l] != 0; }
 
   /// Stops what a blocked link stops: every DOF moving it, except that a
   /// breakaway DOF whose proximal link (and not a distal one) is blocked
@@ -154,6 +157,7 @@ class Closing {
   void Block(int l) {
     if (blocked_[l]) return;
     blocked_[l] = true;
+    moving_[l] = 0;
     for (int j : m_.link_ancestors[l]) {
       const int k = hand_.dof_of_joint(j);
       if (!active_[k]) continue;
@@ -175,13 +179,16 @@ class Closing {
   void RefreshObject(int l) {
     // object_gap_[l].moved bounds the motion of the link's points since its
     // last refresh (infinite before the first one of the closing).
-    object_gap_[l] = {
-        m_.ObjectDistance(l, s_.X_OL[l], &s_.queries, &s_.last_queries[l], object_gap_[l].moved)
-            .distance,
-        0.0, true};
+    object_gap_[l] = {m_.ObjectDistance(l, s_.ShapePoses(m_, l), &s_.queries, &s_.last_queries[l],
+                                        object_gap_[l].moved)
+                          .distance,
+                      0.0, true};
   }
   void RefreshPair(std::size_t p) {
-    pair_gap_[p] = {m_.PairDistance(m_.self_pairs[p], s_.X_OL, &s_.queries), 0.0, true};
+    const LinkPair& pair = m_.self_pairs[p];
+    pair_gap_[p] = {
+        m_.PairDistance(pair, s_.ShapePoses(m_, pair.a), s_.ShapePoses(m_, pair.b), &s_.queries),
+        0.0, true};
   }
   double PairRate(std::size_t p) const {
     const LinkPair& pair = m_.self_pairs[p];
@@ -240,18 +247,30 @@ class Closing {
         dt = std::min(dt, std::max(0.0, hand_.joint(j).upper - s_.q(j)) / joint_rate_[j] + 1e-12);
       }
     }
+    // `cap` bounds every link time below for the whole step: a fresh link's
+    // time is final, a stale one stays at most its table time (LinkTime is
+    // monotone in its gap). The least link time never exceeds it, so a pair
+    // whose time is at least `cap` is never refreshed nor returned, and the
+    // tournament leaves it out (the same first least pair: ties keep their
+    // order).
+    double cap = dt;
     moving_links_.clear();
     for (int l = 0; l < hand_.num_links(); ++l) {
       if (!Moving(l)) continue;
       moving_links_.push_back(l);
       link_time_[l] = LinkTime(l);
+      if (object_gap_[l].fresh) {
+        cap = std::min(cap, link_time_[l]);
+      } else if (m_.options.table) {
+        cap = std::min(cap, std::max(0.0, LowestZ(l) - 0.5 * tol_) / link_rate_[l]);
+      }
     }
     moving_pairs_.clear();
     for (std::size_t p = 0; p < pair_gap_.size(); ++p) {
       const LinkPair& pair = m_.self_pairs[p];
       if (!Moving(pair.a) && !Moving(pair.b)) continue;
-      moving_pairs_.push_back(p);
       pair_time_[p] = PairTime(p);
+      if (pair_time_[p] < cap) moving_pairs_.push_back(p);
     }
     // The most constraining link and pair below dt (the first of equal
     // times); a refresh changes one time, so only its own kind is scanned
@@ -332,6 +351,7 @@ class Closing {
   std::vector<char> active_;  // per DOF
   std::vector<char> blocked_;
   std::vector<char> has_geometry_;  // per link: it has collision shapes
+  std::vector<char> moving_;        // per link: Moving(), kept by UpdateRates and Block
   std::vector<double> joint_rate_, link_rate_;
   std::vector<LazyGap> object_gap_;
   std::vector<LazyGap> pair_gap_;

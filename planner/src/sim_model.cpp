@@ -141,6 +141,12 @@ std::vector<Isometry3d> SimModel::LinkPoses(const Isometry3d& X_OH, const Vector
   return X_HL;
 }
 
+void SimModel::ShapePoses(int link, const Isometry3d& X_OL, std::vector<Isometry3d>* X_OS) const {
+  const auto& shapes = links[link].shapes;
+  X_OS->resize(shapes.size());
+  for (std::size_t s = 0; s < shapes.size(); ++s) (*X_OS)[s] = X_OL * shapes[s].X_FS;
+}
+
 LinkDistance SimModel::ShapePartDistance(int link, int s, int part, const Isometry3d& X_OL,
                                          int* queries, const ShapeQuery* last) const {
   const auto& lg = links[link];
@@ -199,10 +205,17 @@ bool SimModel::KnownApart(int link, int s, const Isometry3d& X_OL, const ShapeQu
 
 LinkDistance SimModel::ObjectDistance(int link, const Isometry3d& X_OL, int* queries,
                                       LinkQueries* last, double moved) const {
+  std::vector<Isometry3d> X_OS;
+  ShapePoses(link, X_OL, &X_OS);
+  return ObjectDistance(link, X_OS, queries, last, moved);
+}
+
+LinkDistance SimModel::ObjectDistance(int link, const std::vector<Isometry3d>& X_OS, int* queries,
+                                      LinkQueries* last, double moved) const {
   LinkDistance best;
   const auto& lg = links[link];
   for (std::size_t s = 0; s < lg.convex.size(); ++s) {
-    const geometry::PlacedConvex shape{&lg.convex[s], X_OL * lg.shapes[s].X_FS};
+    const geometry::PlacedConvex shape{&lg.convex[s], X_OS[s]};
     auto consider = [&](const geometry::Distance& d, int part) {
       const double lb = d.intersecting ? -1.0 : d.lower_bound;
       if (lb < best.distance) {
@@ -231,22 +244,39 @@ LinkDistance SimModel::ObjectDistance(int link, const Isometry3d& X_OL, int* que
 }
 
 double SimModel::LowestZ(int link, const Isometry3d& X_OL) const {
+  std::vector<Isometry3d> X_OS;
+  ShapePoses(link, X_OL, &X_OS);
+  return LowestZ(link, X_OS);
+}
+
+double SimModel::LowestZ(int link, const std::vector<Isometry3d>& X_OS) const {
   double z = kInf;
-  for (const auto& s : links[link].shapes) {
-    z = std::min(z, geometry::Support(geometry::Placed(s, X_OL), -Vector3d::UnitZ()).z());
+  const auto& shapes = links[link].shapes;
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    geometry::Shape placed = shapes[s];  // geometry::Placed(shapes[s], X_OL)
+    placed.X_FS = X_OS[s];
+    z = std::min(z, geometry::Support(placed, -Vector3d::UnitZ()).z());
   }
   return z;
 }
 
 double SimModel::PairDistance(const LinkPair& pair, const std::vector<Isometry3d>& X_OL,
                               int* queries) const {
+  std::vector<Isometry3d> X_OS_a, X_OS_b;
+  ShapePoses(pair.a, X_OL[pair.a], &X_OS_a);
+  ShapePoses(pair.b, X_OL[pair.b], &X_OS_b);
+  return PairDistance(pair, X_OS_a, X_OS_b, queries);
+}
+
+double SimModel::PairDistance(const LinkPair& pair, const std::vector<Isometry3d>& X_OS_a,
+                              const std::vector<Isometry3d>& X_OS_b, int* queries) const {
   double best = kInf;
   const auto& la = links[pair.a];
   const auto& lb = links[pair.b];
   for (std::size_t i = 0; i < la.convex.size(); ++i) {
-    const geometry::PlacedConvex a{&la.convex[i], X_OL[pair.a] * la.shapes[i].X_FS};
+    const geometry::PlacedConvex a{&la.convex[i], X_OS_a[i]};
     for (std::size_t k = 0; k < lb.convex.size(); ++k) {
-      const geometry::PlacedConvex b{&lb.convex[k], X_OL[pair.b] * lb.shapes[k].X_FS};
+      const geometry::PlacedConvex b{&lb.convex[k], X_OS_b[k]};
       const geometry::Distance d = geometry::ConvexDistance(a, b);
       ++*queries;
       best = std::min(best, d.intersecting ? -1.0 : d.lower_bound);

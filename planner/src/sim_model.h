@@ -84,12 +84,18 @@ struct SimModel {
            const SimulationOptions& options);
 
   std::vector<Isometry3d> LinkPoses(const Isometry3d& X_OH, const VectorXd& q) const;
+  /// The poses X_OS = X_OL * X_FS of link `link`'s shapes at X_OL, in order.
+  void ShapePoses(int link, const Isometry3d& X_OL, std::vector<Isometry3d>* X_OS) const;
   /// Certified distance between link `link` at X_OL and the object. With
   /// `last` (the link's last queries, updated) and `moved` (a bound on how
   /// far any point of the link moved since them, m), a mesh query whose
   /// answer is already known is not run again (MeshDistance); the answer is
   /// the same.
   LinkDistance ObjectDistance(int link, const Isometry3d& X_OL, int* queries,
+                              LinkQueries* last = nullptr,
+                              double moved = std::numeric_limits<double>::infinity()) const;
+  /// The same with the link's shape poses X_OS (ShapePoses) given.
+  LinkDistance ObjectDistance(int link, const std::vector<Isometry3d>& X_OS, int* queries,
                               LinkQueries* last = nullptr,
                               double moved = std::numeric_limits<double>::infinity()) const;
   /// As ObjectDistance for one shape of the link against one object part
@@ -116,9 +122,14 @@ struct SimModel {
   bool KnownApart(int link, int shape, const Isometry3d& X_OL, const ShapeQuery& last) const;
   /// Lowest z_O of the link (the table is z_O = 0).
   double LowestZ(int link, const Isometry3d& X_OL) const;
+  /// The same from the link's shape poses X_OS (ShapePoses).
+  double LowestZ(int link, const std::vector<Isometry3d>& X_OS) const;
   /// Certified distance between the links of a self-collision pair.
   double PairDistance(const LinkPair& pair, const std::vector<Isometry3d>& X_OL,
                       int* queries) const;
+  /// The same from the shape poses (ShapePoses) of pair.a and pair.b.
+  double PairDistance(const LinkPair& pair, const std::vector<Isometry3d>& X_OS_a,
+                      const std::vector<Isometry3d>& X_OS_b, int* queries) const;
   /// Outward unit normal of the object at a contact (analytic for primitives,
   /// the triangle's for meshes).
   Vector3d OutwardNormal(const LinkDistance& d) const;

@@ -22,6 +22,19 @@ struct SimState {
   std::vector<Isometry3d> X_OL;  ///< link poses in O
   /// Per link: its last object queries (SimModel::ObjectDistance).
   std::vector<LinkQueries> last_queries;
+  /// Per link: its shapes' poses at X_OL[l] (SimModel::ShapePoses), kept
+  /// until Update or Translate changes X_OL[l]; the same poses. Code that
+  /// writes X_OL otherwise must call Update or Translate afterwards.
+  const std::vector<Isometry3d>& ShapePoses(const SimModel& model, int link) {
+    PlacedShapes& p = shape_poses_[link];
+    if (!p.valid) {
+      model.ShapePoses(link, X_OL[link], &p.X_OS);
+      p.valid = true;
+    }
+    return p.X_OS;
+  }
+  /// Moves the hand and every link by p_O (m), as X.translation() += p_O.
+  void Translate(const Vector3d& p_O);
   int queries = 0;  ///< distance queries (diagnostic)
 
   /// Recomputes q and X_OL from dofs, broke and X_OH (hands::ForwardKinematics,
@@ -39,6 +52,13 @@ struct SimState {
     std::vector<Isometry3d> X_HL, X_OL;
     std::vector<char> changed;  // per link: recomputed by this Update
   } fk;
+
+ private:
+  struct PlacedShapes {
+    bool valid = false;  // X_OS is at X_OL[l]
+    std::vector<Isometry3d> X_OS;
+  };
+  std::vector<PlacedShapes> shape_poses_;  // per link
 };
 
 /// A certified distance that is refreshed lazily: `dist` was exact when
