@@ -26,15 +26,30 @@ Vector3d WorldSupport(const PlacedConvex& p, const Vector3d& d) {
 namespace internal {
 
 bool ClosestOnSimplex(std::array<GjkVertex, 4>& s, int& n, std::array<double, 4>& lambda) {
+  // Keeps the vertices `kept` (index, weight) as s[0..m), in their order.
   auto keep = [&](std::initializer_list<std::pair<int, double>> kept) {
-    std::array<GjkVertex, 3> t;  // at most three are kept
     int m = 0;
-    for (const auto& [i, l] : kept) {
-      t[m] = s[i];
-      lambda[m] = l;
-      ++m;
+    bool ascending = true;  // then s[m] = s[i] in place (i >= m) is safe
+    int last = -1;
+    for (const auto& kv : kept) {
+      ascending = ascending && kv.first > last;
+      last = kv.first;
     }
-    for (int i = 0; i < m; ++i) s[i] = t[i];
+    if (ascending) {
+      for (const auto& [i, l] : kept) {
+        if (i != m) s[m] = s[i];
+        lambda[m] = l;
+        ++m;
+      }
+    } else {
+      std::array<GjkVertex, 3> t;  // at most three are kept
+      for (const auto& [i, l] : kept) {
+        t[m] = s[i];
+        lambda[m] = l;
+        ++m;
+      }
+      for (int i = 0; i < m; ++i) s[i] = t[i];
+    }
     n = m;
   };
   // Ericson, Real-Time Collision Detection, 5.1.5, with p = origin.

@@ -139,6 +139,16 @@ inline Eigen::Vector3d CoreSupport(const Convex& c, const Eigen::Vector3d& d) {
   }
 }
 
+/// PlacedSupport of a segment, from its axis alone: (X.linear()^T d).z()
+/// is the axis' dot product with d, and X * (0, 0, h) the axis times h plus
+/// the translation, the same values as the general expression's (its other
+/// products are by zero).
+inline Eigen::Vector3d SegmentSupport(const PlacedConvex& p, const Eigen::Vector3d& d) {
+  const auto axis = p.X.linear().col(2);
+  const double h = axis.dot(d) >= 0 ? p.shape->half.z() : -p.shape->half.z();
+  return axis * h + p.X.translation();
+}
+
 /// The support of a convex shape placed by X (world = X * core).
 inline Eigen::Vector3d PlacedSupport(const PlacedConvex& p, const Eigen::Vector3d& d) {
   return p.X * CoreSupport(*p.shape, p.X.linear().transpose() * d);

@@ -115,16 +115,13 @@ struct LocalCore {
   bool bounded = false;
 };
 
-/// The exact distance between the placed shape `a` and a triangle of the
-/// mesh (ConvexDistance with the triangle placed at the identity), unless
-/// `stop` ends the iteration (internal::GjkDistance).
-template <class Stop = internal::NeverStop>
-Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri,
-                          const Stop& stop = {}, bool* stopped = nullptr) {
+/// TriangleDistance (below) with the shape's support `support_a`.
+template <class SupportA, class Stop>
+Distance TriangleDistance(const PlacedConvex& a, const SupportA& support_a,
+                          const std::array<Vector3d, 3>& tri, const Stop& stop, bool* stopped) {
   const Vector3d zero = Vector3d::Zero();
   return internal::GjkDistance(
-      a.X.translation(), a.shape->margin,
-      [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, zero, 0.0,
+      a.X.translation(), a.shape->margin, support_a, zero, 0.0,
       [&](const Vector3d& d) {
         // Convex::CoreSupport of a triangle, then the identity placement.
         int best = 0;
@@ -141,15 +138,27 @@ Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& 
       1e-9, stop, stopped);
 }
 
-/// The certified lower bound of ConvexDistance(a, box, 1e-6) for the
-/// axis-aligned box of half extents `half` centred at `centre`, unless
-/// `stop` ends the iteration (internal::GjkDistance).
-template <class Stop>
-Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d& centre,
-                     const Stop& stop, bool* stopped) {
+/// The exact distance between the placed shape `a` and a triangle of the
+/// mesh (ConvexDistance with the triangle placed at the identity), unless
+/// `stop` ends the iteration (internal::GjkDistance). A segment's support
+/// comes from its axis alone (internal::SegmentSupport).
+template <class Stop = internal::NeverStop>
+Distance TriangleDistance(const PlacedConvex& a, const std::array<Vector3d, 3>& tri,
+                          const Stop& stop = {}, bool* stopped = nullptr) {
+  if (a.shape->kind == Convex::kSegment) {
+    return TriangleDistance(
+        a, [&](const Vector3d& d) { return internal::SegmentSupport(a, d); }, tri, stop, stopped);
+  }
+  return TriangleDistance(
+      a, [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, tri, stop, stopped);
+}
+
+/// BoxDistance (below) with the shape's support `support_a`.
+template <class SupportA, class Stop>
+Distance BoxDistance(const PlacedConvex& a, const SupportA& support_a, const Vector3d& half,
+                     const Vector3d& centre, const Stop& stop, bool* stopped) {
   return internal::GjkDistance(
-      a.X.translation(), a.shape->margin,
-      [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, centre, 0.0,
+      a.X.translation(), a.shape->margin, support_a, centre, 0.0,
       [&](const Vector3d& d) {
         // Convex::CoreSupport of a box, then the translation.
         return Vector3d(Vector3d(d.x() >= 0 ? half.x() : -half.x(),
@@ -158,6 +167,23 @@ Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d
                         centre);
       },
       1e-6, stop, stopped);
+}
+
+/// The certified lower bound of ConvexDistance(a, box, 1e-6) for the
+/// axis-aligned box of half extents `half` centred at `centre`, unless
+/// `stop` ends the iteration (internal::GjkDistance). A segment's support
+/// comes from its axis alone (internal::SegmentSupport).
+template <class Stop>
+Distance BoxDistance(const PlacedConvex& a, const Vector3d& half, const Vector3d& centre,
+                     const Stop& stop, bool* stopped) {
+  if (a.shape->kind == Convex::kSegment) {
+    return BoxDistance(
+        a, [&](const Vector3d& d) { return internal::SegmentSupport(a, d); }, half, centre, stop,
+        stopped);
+  }
+  return BoxDistance(
+      a, [&](const Vector3d& d) { return internal::PlacedSupport(a, d); }, half, centre, stop,
+      stopped);
 }
 
 }  // namespace
