@@ -93,19 +93,25 @@ struct LocalCore {
         break;
     }
   }
-  /// Lower bound on the distance between the shape and the triangle
-  /// (vertices in M): the distance between the core's bounding box or
-  /// cylinder and the triangle's bounds in S, minus the margin; -inf when
-  /// there is no bound.
-  double TriangleGap(const std::array<Vector3d, 3>& tri) const {
-    if (!bounded) return -kInf;
+  /// True when a lower bound on the distance between the shape and the
+  /// triangle (vertices in M) is at least `threshold` (m): the distance
+  /// between the core's bounding box or cylinder and the triangle's bounds
+  /// in S, minus the margin, compared squared (the roots' rounding is far
+  /// below the callers' 1 um margin). False when there is no bound.
+  bool TriangleBeyond(const std::array<Vector3d, 3>& tri, double threshold) const {
+    if (!bounded) return false;
+    const double reach = threshold + margin;
+    if (reach <= 0) return true;
     const Vector3d p0 = R_T * (tri[0] - t), p1 = R_T * (tri[1] - t), p2 = R_T * (tri[2] - t);
     const Vector3d lo = p0.cwiseMin(p1).cwiseMin(p2), hi = p0.cwiseMax(p1).cwiseMax(p2);
     Vector3d g;
     for (int i = 0; i < 3; ++i) g(i) = std::max({0.0, lo(i) - half(i), -half(i) - hi(i)});
-    // Plain square roots: a bound needs no protection from overflow.
-    const double radial = std::max(0.0, std::sqrt(g.x() * g.x() + g.y() * g.y()) - radius);
-    return std::sqrt(radial * radial + g.z() * g.z()) - margin;
+    double radial2 = g.x() * g.x() + g.y() * g.y();
+    if (radius > 0) {
+      const double radial = std::max(0.0, std::sqrt(radial2) - radius);
+      radial2 = radial * radial;
+    }
+    return radial2 + g.z() * g.z() >= reach * reach;
   }
   Eigen::Matrix3d R_T;
   Vector3d t;
@@ -304,7 +310,7 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
         // tolerance, so that its lower bound would not be below the best
         // distance either) changes nothing: skip its GJK.
         const Slab& slab = tri_slab_[t];
-        if (core.TriangleGap(tris_[t]) >= best_upper + kCertain ||
+        if (core.TriangleBeyond(tris_[t], best_upper + kCertain) ||
             SlabGap(a, slab.n, slab.lo, slab.hi) >= best_upper + kCertain) {
           continue;
         }
@@ -366,7 +372,7 @@ std::vector<int> MeshTree::TrianglesWithin(const PlacedConvex& a, double distanc
       // Certainly farther (by more than GJK's tolerance): its GJK lower
       // bound would be above `distance` too.
       const Slab& slab = tri_slab_[t];
-      if (core.TriangleGap(tris_[t]) >= far || SlabGap(a, slab.n, slab.lo, slab.hi) >= far)
+      if (core.TriangleBeyond(tris_[t], far) || SlabGap(a, slab.n, slab.lo, slab.hi) >= far)
         continue;
       // The GJK stops once its bounds decide the answer: a lower bound
       // certainly above `distance`, or a distance certainly below it (the
