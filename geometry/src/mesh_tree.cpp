@@ -36,8 +36,9 @@ double PointBoxDistance(const Vector3d& p, const Vector3d& lo, const Vector3d& h
 /// True when a point of the shape `a` is certainly closer than `threshold`
 /// to the box [lo, hi], so that the box's certified lower bound (at most the
 /// true distance) is below the threshold too and would not prune the node:
-/// the best witness found so far (a point of a's surface), or a's support
-/// point towards the box's centre. 1e-12 m covers the rounding of both the
+/// the best witness found so far (a point of a's surface), a capsule's
+/// surface point over its axis point nearest the box's centre, or a's
+/// support point towards the box's centre. 1e-12 m covers the rounding of both the
 /// bound and the lower bound it stands for.
 bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& lo,
                   const Vector3d& hi, double threshold) {
@@ -45,7 +46,17 @@ bool SurelyCloser(const PlacedConvex& a, const Distance& best, const Vector3d& l
   if (threshold >= 1e299) return true;  // nothing found yet (cutoff 1e300): nothing prunes
   if (std::isfinite(best.distance) && PointBoxDistance(best.p_a, lo, hi) < threshold - kRounding)
     return true;
-  const Vector3d d = 0.5 * (lo + hi) - a.X.translation();
+  const Vector3d centre = 0.5 * (lo + hi);
+  if (a.shape->kind == Convex::kSegment) {
+    // The axis point c nearest the box's centre: the capsule's surface
+    // point margin from c towards the box is |c - box| - margin from it.
+    const auto axis = a.X.linear().col(2);
+    const double h = a.shape->half.z();
+    const Vector3d c =
+        a.X.translation() + std::clamp(axis.dot(centre - a.X.translation()), -h, h) * axis;
+    if (PointBoxDistance(c, lo, hi) - a.shape->margin < threshold - kRounding) return true;
+  }
+  const Vector3d d = centre - a.X.translation();
   const double dn = d.norm();
   if (!(dn > 0)) return false;
   const Vector3d p = a.X * internal::CoreSupport(*a.shape, a.X.linear().transpose() * d) +
