@@ -153,10 +153,11 @@ GraspOutcome Finished(const internal::SimModel& m, const internal::SimState& s, 
   return out;
 }
 
-/// Closes the hand from `s` (after the approach touched and any retract)
+/// Closes the hand from `*s` (after the approach touched and any retract)
 /// and rates the object contacts.
 GraspOutcome CloseAndRate(const internal::SimModel& m, const hands::GraspType& grasp,
-                          internal::SimState s, GraspOutcome out) {
+                          internal::SimState* state, GraspOutcome out) {
+  internal::SimState& s = *state;
   internal::Close(m, grasp, &s);
   out.contacts = internal::ObjectContacts(m, &s);
   if (out.contacts.empty()) return Finished(m, s, std::move(out), GraspStatus::kNoContact);
@@ -227,8 +228,9 @@ std::vector<GraspOutcome> GraspSimulator::SimulateRetracts(
 
   std::vector<GraspOutcome> outcomes;
   outcomes.reserve(retracts.size());
+  internal::SimState from;  // assigned per retract, reusing its vectors' storage
   for (double retract : retracts) {
-    internal::SimState from = s;
+    from = s;
     GraspOutcome o = out;
     // Precision grasps back off by the retract distance (away from the
     // object and, since the approach never points upwards, from the table).
@@ -237,7 +239,7 @@ std::vector<GraspOutcome> GraspSimulator::SimulateRetracts(
       o.approach_travel -= retract;
       from.Update(m);
     }
-    outcomes.push_back(CloseAndRate(m, grasp, std::move(from), std::move(o)));
+    outcomes.push_back(CloseAndRate(m, grasp, &from, std::move(o)));
   }
   return outcomes;
 }

@@ -3,7 +3,8 @@
 // (epa_epsilon.cpp, hull_volume.cpp): every sub-ridge through the inserted
 // point, keyed by its four other vertex ids packed in 16 bits each, must occur
 // exactly twice. An open-addressing hash whose slots are invalidated by an
-// epoch stamp, not cleared, so a round costs nothing for the table's size.
+// epoch stamp, not cleared, so a round costs nothing for the table's size; a
+// slot's key, value and stamp share one 16-byte record (one cache line).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -19,11 +20,7 @@ class SubRidgeTable {
   void Begin(size_t n) {
     size_t cap = 64;
     while (cap < 2 * n) cap <<= 1;
-    if (key_.size() < cap) {
-      key_.assign(cap, 0);
-      val_.assign(cap, 0);
-      stamp_.assign(cap, 0);
-    }
+    if (slots_.size() < cap) slots_.assign(cap, Slot{});
     mask_ = cap - 1;
     ++epoch_;
     unpaired_ = 0;
@@ -34,17 +31,16 @@ class SubRidgeTable {
   int Add(uint64_t key, int r) {
     size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & mask_;
     while (true) {
-      if (stamp_[slot] != epoch_) {
-        stamp_[slot] = epoch_;
-        key_[slot] = key;
-        val_[slot] = r;
+      Slot& s = slots_[slot];
+      if (s.stamp != epoch_) {
+        s = Slot{key, r, epoch_};
         ++unpaired_;
         return kFirst;
       }
-      if (key_[slot] == key) {
-        const int o = val_[slot];
+      if (s.key == key) {
+        const int o = s.val;
         if (o < 0) return kThird;
-        val_[slot] = -1;
+        s.val = -1;
         --unpaired_;
         return o;
       }
@@ -56,9 +52,12 @@ class SubRidgeTable {
   int unpaired() const { return unpaired_; }
 
  private:
-  std::vector<uint64_t> key_;
-  std::vector<int> val_;
-  std::vector<uint32_t> stamp_;
+  struct Slot {
+    uint64_t key = 0;
+    int val = 0;
+    uint32_t stamp = 0;
+  };
+  std::vector<Slot> slots_;
   uint32_t epoch_ = 0;
   size_t mask_ = 0;
   int unpaired_ = 0;
