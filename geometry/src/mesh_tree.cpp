@@ -266,6 +266,9 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
   const double keep = 1.0 - slack;
   const double margin = a.shape->margin;
   const LocalCore core(a);
+  // A capsule's plane bound skips few of the triangles that its core-box
+  // bound lets through (about 1 in 50 near the YCB mug): not worth its cost.
+  const bool segment = a.shape->kind == Convex::kSegment;
   // Nodes to visit with their box distance from the shape's bounds.
   struct Pending {
     int node;
@@ -322,7 +325,7 @@ Distance MeshTree::Query(const PlacedConvex& a, double cutoff, double slack) con
         // distance either) changes nothing: skip its GJK.
         const Slab& slab = tri_slab_[t];
         if (core.TriangleBeyond(tris_[t], best_upper + kCertain) ||
-            SlabGap(a, slab.n, slab.lo, slab.hi) >= best_upper + kCertain) {
+            (!segment && SlabGap(a, slab.n, slab.lo, slab.hi) >= best_upper + kCertain)) {
           continue;
         }
         // Nor does one whose GJK certifies that on the way.
