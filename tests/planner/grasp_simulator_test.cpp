@@ -468,6 +468,53 @@ TEST(GraspSimulatorBuiltins, LinkContactsAtTheFinalPosesAreTheGraspsContacts) {
   EXPECT_THROW(sim.LinkObjectDistance(hand.num_links(), Isometry3d::Identity()), std::out_of_range);
 }
 
+// The same on a mesh, where the final contacts skip a link shape whose last
+// closing query, less a bound on the shape's motion since, puts it beyond
+// the tolerance: LinkContacts, which has no closing queries, must find the
+// same contacts at the final poses (it fails when the skip drops a contact).
+// Precision grasps with retracts (the fingers move after their last query)
+// and a power grasp, both hands, on the YCB mug.
+TEST(GraspSimulatorMesh, FinalContactsAreLinkContactsAtTheFinalPoses) {
+  const objects::Object mug =
+      objects::LoadObject((test::YcbDir() / "mug/025_mug_google_16k_textured.obj").string());
+  struct Case {
+    const char* hand;
+    const char* grasp;
+    const char* grid;
+    bool precision;
+  };
+  const Case cases[] = {{"robonaut", "precision_disc", "3x5x3x3", true},
+                        {"barrett", "two_finger_thumb", "3x5x3x3", true},
+                        {"robonaut", "four_finger_thumb", "3x5x3", false}};
+  for (const Case& c : cases) {
+    const auto& hand = hands::BuiltinHand(c.hand);
+    const GraspSimulator sim(mug, hand);
+    const auto& g = hand.FindGraspType(c.grasp);
+    int checked = 0;
+    for (const Approach& a : ApproachGrid::Parse(c.grid, c.precision).All()) {
+      const GraspOutcome out = sim.Simulate(g, a);
+      if (out.status != GraspStatus::kForceClosure && out.status != GraspStatus::kNoForceClosure)
+        continue;
+      const auto X_HL = hands::ForwardKinematics(hand, out.joints);
+      std::vector<GraspContact> again;
+      for (int l = 0; l < hand.num_links(); ++l) {
+        for (const auto& gc :
+             sim.LinkContacts(l, out.X_OH * X_HL[l], sim.options().contact_tolerance))
+          again.push_back(gc);
+      }
+      ASSERT_EQ(again.size(), out.contacts.size())
+          << c.grasp << " " << a.theta << " " << a.phi << " " << a.psi << " " << a.retract;
+      for (std::size_t i = 0; i < again.size(); ++i) {
+        EXPECT_EQ(again[i].link, out.contacts[i].link);
+        EXPECT_NEAR((again[i].contact.p_OC - out.contacts[i].contact.p_OC).norm(), 0.0, 1e-12);
+        EXPECT_NEAR((again[i].contact.n_OC - out.contacts[i].contact.n_OC).norm(), 0.0, 1e-12);
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, 5) << c.hand << " " << c.grasp;
+  }
+}
+
 TEST(GraspSimulatorBuiltins, EveryHandAndGraspTypeRunsOnEveryBuiltinObject) {
   for (const std::string hand_name : {"barrett", "robonaut"}) {
     const auto& hand = hands::BuiltinHand(hand_name);
