@@ -433,6 +433,28 @@ TEST(GraspSimulatorBuiltins, OutcomesAreStableUnderTinyPerturbationsOfThePose) {
   }
 }
 
+/// LinkContacts (the dynamic judgement's contact detector) at the final
+/// link poses of `out` finds exactly its contacts, link by link and in
+/// order (points and normals to 1e-12, the same friction), and no link
+/// penetrates the object there; `what` names the grasp in a failure.
+void ExpectLinkContactsAreTheGrasps(const GraspSimulator& sim, const hands::HandModel& hand,
+                                    const GraspOutcome& out, const std::string& what) {
+  const auto X_HL = hands::ForwardKinematics(hand, out.joints);
+  std::vector<GraspContact> again;
+  for (int l = 0; l < hand.num_links(); ++l) {
+    EXPECT_GE(sim.LinkObjectDistance(l, out.X_OH * X_HL[l]), 0.0) << what;
+    for (const auto& c : sim.LinkContacts(l, out.X_OH * X_HL[l], sim.options().contact_tolerance))
+      again.push_back(c);
+  }
+  ASSERT_EQ(again.size(), out.contacts.size()) << what;
+  for (std::size_t i = 0; i < again.size(); ++i) {
+    EXPECT_EQ(again[i].link, out.contacts[i].link) << what;
+    EXPECT_NEAR((again[i].contact.p_OC - out.contacts[i].contact.p_OC).norm(), 0.0, 1e-12) << what;
+    EXPECT_NEAR((again[i].contact.n_OC - out.contacts[i].contact.n_OC).norm(), 0.0, 1e-12) << what;
+    EXPECT_EQ(again[i].contact.mu, out.contacts[i].contact.mu) << what;
+  }
+}
+
 // LinkContacts (the dynamic judgement's contact detector) at the final
 // grasp's link poses gives exactly the final grasp's contacts, link by
 // link; a bad link index or tolerance throws.
@@ -446,20 +468,9 @@ TEST(GraspSimulatorBuiltins, LinkContactsAtTheFinalPosesAreTheGraspsContacts) {
     const GraspOutcome out = sim.Simulate(g, a);
     if (out.status != GraspStatus::kForceClosure && out.status != GraspStatus::kNoForceClosure)
       continue;
-    const auto X_HL = hands::ForwardKinematics(hand, out.joints);
-    std::vector<GraspContact> again;
-    for (int l = 0; l < hand.num_links(); ++l) {
-      EXPECT_GE(sim.LinkObjectDistance(l, out.X_OH * X_HL[l]), 0.0);
-      for (const auto& c : sim.LinkContacts(l, out.X_OH * X_HL[l], sim.options().contact_tolerance))
-        again.push_back(c);
-    }
-    ASSERT_EQ(again.size(), out.contacts.size()) << a.theta << " " << a.phi << " " << a.psi;
-    for (std::size_t i = 0; i < again.size(); ++i) {
-      EXPECT_EQ(again[i].link, out.contacts[i].link);
-      EXPECT_NEAR((again[i].contact.p_OC - out.contacts[i].contact.p_OC).norm(), 0.0, 1e-12);
-      EXPECT_NEAR((again[i].contact.n_OC - out.contacts[i].contact.n_OC).norm(), 0.0, 1e-12);
-      EXPECT_EQ(again[i].contact.mu, out.contacts[i].contact.mu);
-    }
+    ExpectLinkContactsAreTheGrasps(sim, hand, out,
+                                   "wrap " + std::to_string(a.theta) + " " + std::to_string(a.phi) +
+                                       " " + std::to_string(a.psi));
     ++checked;
   }
   EXPECT_GT(checked, 10);
@@ -495,20 +506,10 @@ TEST(GraspSimulatorMesh, FinalContactsAreLinkContactsAtTheFinalPoses) {
       const GraspOutcome out = sim.Simulate(g, a);
       if (out.status != GraspStatus::kForceClosure && out.status != GraspStatus::kNoForceClosure)
         continue;
-      const auto X_HL = hands::ForwardKinematics(hand, out.joints);
-      std::vector<GraspContact> again;
-      for (int l = 0; l < hand.num_links(); ++l) {
-        for (const auto& gc :
-             sim.LinkContacts(l, out.X_OH * X_HL[l], sim.options().contact_tolerance))
-          again.push_back(gc);
-      }
-      ASSERT_EQ(again.size(), out.contacts.size())
-          << c.grasp << " " << a.theta << " " << a.phi << " " << a.psi << " " << a.retract;
-      for (std::size_t i = 0; i < again.size(); ++i) {
-        EXPECT_EQ(again[i].link, out.contacts[i].link);
-        EXPECT_NEAR((again[i].contact.p_OC - out.contacts[i].contact.p_OC).norm(), 0.0, 1e-12);
-        EXPECT_NEAR((again[i].contact.n_OC - out.contacts[i].contact.n_OC).norm(), 0.0, 1e-12);
-      }
+      ExpectLinkContactsAreTheGrasps(sim, hand, out,
+                                     std::string(c.grasp) + " " + std::to_string(a.theta) + " " +
+                                         std::to_string(a.phi) + " " + std::to_string(a.psi) + " " +
+                                         std::to_string(a.retract));
       ++checked;
     }
     EXPECT_GT(checked, 5) << c.hand << " " << c.grasp;
