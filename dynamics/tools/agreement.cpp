@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
   if (approaches) {
     std::vector<planner::GraspStatus> end(touched.size());
     ParallelFor(static_cast<int>(touched.size()), threads, [&](int k) {
-      dynamics::DynamicOptions opt;
+      dynamics::DynamicOptions opt = base;
       opt.close_time = opt.settle_time = 0.0;
       end[k] =
           dynamics::ExecuteGrasp(sim, grasp, sim.PregraspPose(grasp, grid[touched[k]]), 0.0, opt)
