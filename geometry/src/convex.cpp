@@ -24,98 +24,122 @@ Vector3d WorldSupport(const PlacedConvex& p, const Vector3d& d) {
 }  // namespace
 
 namespace internal {
+namespace {
+
+/// A sub-simplex of the GJK simplex: up to three (index, barycentric weight)
+/// pairs, in the order they are kept.
+struct SubSimplex {
+  std::array<std::pair<int, double>, 3> v;
+  int count = 0;
+  void Add(int index, double weight) { v[count++] = {index, weight}; }
+};
+
+/// Makes `sub`'s vertices s[0..n), in their order, with their weights.
+void Keep(const SubSimplex& sub, std::array<GjkVertex, 4>& s, int& n,
+          std::array<double, 4>& lambda) {
+  bool ascending = true;  // then s[m] = s[i] in place (i >= m) is safe
+  for (int k = 1; k < sub.count; ++k) ascending = ascending && sub.v[k].first > sub.v[k - 1].first;
+  if (ascending) {
+    for (int m = 0; m < sub.count; ++m) {
+      const auto& [i, l] = sub.v[m];
+      if (i != m) s[m] = s[i];
+      lambda[m] = l;
+    }
+  } else {
+    std::array<GjkVertex, 3> t;  // at most three are kept
+    for (int m = 0; m < sub.count; ++m) {
+      t[m] = s[sub.v[m].first];
+      lambda[m] = sub.v[m].second;
+    }
+    for (int m = 0; m < sub.count; ++m) s[m] = t[m];
+  }
+  n = sub.count;
+}
+
+/// The sub-simplex of the triangle (s[ia], s[ib], s[ic]) nearest the origin
+/// (Ericson, Real-Time Collision Detection, 5.1.5, with p = origin).
+SubSimplex ClosestOnTriangle(const std::array<GjkVertex, 4>& s, int ia, int ib, int ic) {
+  SubSimplex out;
+  const Vector3d& a = s[ia].w;
+  const Vector3d& b = s[ib].w;
+  const Vector3d& c = s[ic].w;
+  const Vector3d ab = b - a, ac = c - a, ap = -a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) {
+    out.Add(ia, 1.0);
+    return out;
+  }
+  const Vector3d bp = -b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) {
+    out.Add(ib, 1.0);
+    return out;
+  }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    out.Add(ia, 1 - v);
+    out.Add(ib, v);
+    return out;
+  }
+  const Vector3d cp = -c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) {
+    out.Add(ic, 1.0);
+    return out;
+  }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    out.Add(ia, 1 - w);
+    out.Add(ic, w);
+    return out;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    out.Add(ib, 1 - w);
+    out.Add(ic, w);
+    return out;
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  out.Add(ia, 1 - v - w);
+  out.Add(ib, v);
+  out.Add(ic, w);
+  return out;
+}
+
+/// The sub-simplex of the tetrahedron s[0..4) nearest the origin, or
+/// count 0 when the origin is inside it (on the inner side of every face).
+SubSimplex ClosestOnTetrahedron(const std::array<GjkVertex, 4>& s) {
+  static constexpr int kFaces[4][4] = {{0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
+  double best = kInf;
+  SubSimplex best_sub;
+  for (const auto& f : kFaces) {
+    const Vector3d& a = s[f[0]].w;
+    const Vector3d nrm = (s[f[1]].w - a).cross(s[f[2]].w - a);
+    const double side_origin = nrm.dot(-a);
+    const double side_opposite = nrm.dot(s[f[3]].w - a);
+    const bool outside =
+        side_origin * side_opposite <= 0 && !(side_origin == 0 && side_opposite != 0);
+    if (!outside) continue;
+    const SubSimplex sub = ClosestOnTriangle(s, f[0], f[1], f[2]);
+    Vector3d p = Vector3d::Zero();
+    for (int i = 0; i < sub.count; ++i) p += sub.v[i].second * s[sub.v[i].first].w;
+    const double d2 = p.squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      best_sub = sub;
+    }
+  }
+  return best_sub;
+}
+
+}  // namespace
 
 bool ClosestOnSimplex(std::array<GjkVertex, 4>& s, int& n, std::array<double, 4>& lambda) {
-  // Keeps the vertices `kept` (index, weight) as s[0..m), in their order.
-  auto keep = [&](std::initializer_list<std::pair<int, double>> kept) {
-    int m = 0;
-    bool ascending = true;  // then s[m] = s[i] in place (i >= m) is safe
-    int last = -1;
-    for (const auto& kv : kept) {
-      ascending = ascending && kv.first > last;
-      last = kv.first;
-    }
-    if (ascending) {
-      for (const auto& [i, l] : kept) {
-        if (i != m) s[m] = s[i];
-        lambda[m] = l;
-        ++m;
-      }
-    } else {
-      std::array<GjkVertex, 3> t;  // at most three are kept
-      for (const auto& [i, l] : kept) {
-        t[m] = s[i];
-        lambda[m] = l;
-        ++m;
-      }
-      for (int i = 0; i < m; ++i) s[i] = t[i];
-    }
-    n = m;
-  };
-  // Ericson, Real-Time Collision Detection, 5.1.5, with p = origin.
-  auto triangle = [&](int ia, int ib, int ic, std::array<std::pair<int, double>, 3>* out,
-                      int* count) {
-    const Vector3d& a = s[ia].w;
-    const Vector3d& b = s[ib].w;
-    const Vector3d& c = s[ic].w;
-    const Vector3d ab = b - a, ac = c - a, ap = -a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) {
-      (*out)[0] = {ia, 1.0};
-      *count = 1;
-      return;
-    }
-    const Vector3d bp = -b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) {
-      (*out)[0] = {ib, 1.0};
-      *count = 1;
-      return;
-    }
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-      const double v = d1 / (d1 - d3);
-      (*out)[0] = {ia, 1 - v};
-      (*out)[1] = {ib, v};
-      *count = 2;
-      return;
-    }
-    const Vector3d cp = -c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) {
-      (*out)[0] = {ic, 1.0};
-      *count = 1;
-      return;
-    }
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-      const double w = d2 / (d2 - d6);
-      (*out)[0] = {ia, 1 - w};
-      (*out)[1] = {ic, w};
-      *count = 2;
-      return;
-    }
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-      const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-      (*out)[0] = {ib, 1 - w};
-      (*out)[1] = {ic, w};
-      *count = 2;
-      return;
-    }
-    const double denom = 1.0 / (va + vb + vc);
-    const double v = vb * denom, w = vc * denom;
-    (*out)[0] = {ia, 1 - v - w};
-    (*out)[1] = {ib, v};
-    (*out)[2] = {ic, w};
-    *count = 3;
-  };
-  auto point_of = [&](const std::array<std::pair<int, double>, 3>& sel, int count) {
-    Vector3d p = Vector3d::Zero();
-    for (int i = 0; i < count; ++i) p += sel[i].second * s[sel[i].first].w;
-    return p;
-  };
-
+  SubSimplex sub;
   if (n == 1) {
     lambda[0] = 1.0;
     return true;
@@ -126,58 +150,20 @@ bool ClosestOnSimplex(std::array<GjkVertex, 4>& s, int& n, std::array<double, 4>
     const double len2 = ab.squaredNorm();
     double t = len2 > 0 ? std::clamp(-a.dot(ab) / len2, 0.0, 1.0) : 0.0;
     if (t <= 0) {
-      keep({{0, 1.0}});
+      sub.Add(0, 1.0);
     } else if (t >= 1) {
-      keep({{1, 1.0}});
+      sub.Add(1, 1.0);
     } else {
-      keep({{0, 1 - t}, {1, t}});
+      sub.Add(0, 1 - t);
+      sub.Add(1, t);
     }
-    return true;
+  } else if (n == 3) {
+    sub = ClosestOnTriangle(s, 0, 1, 2);
+  } else {
+    sub = ClosestOnTetrahedron(s);
+    if (sub.count == 0) return false;
   }
-  if (n == 3) {
-    std::array<std::pair<int, double>, 3> sel;
-    int count = 0;
-    triangle(0, 1, 2, &sel, &count);
-    if (count == 1)
-      keep({sel[0]});
-    else if (count == 2)
-      keep({sel[0], sel[1]});
-    else
-      keep({sel[0], sel[1], sel[2]});
-    return true;
-  }
-  // Tetrahedron: the origin is inside when it is on the inner side of every face.
-  static constexpr int kFaces[4][4] = {{0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
-  bool inside = true;
-  double best = kInf;
-  std::array<std::pair<int, double>, 3> best_sel;
-  int best_count = 0;
-  for (const auto& f : kFaces) {
-    const Vector3d& a = s[f[0]].w;
-    const Vector3d nrm = (s[f[1]].w - a).cross(s[f[2]].w - a);
-    const double side_origin = nrm.dot(-a);
-    const double side_opposite = nrm.dot(s[f[3]].w - a);
-    const bool outside =
-        side_origin * side_opposite <= 0 && !(side_origin == 0 && side_opposite != 0);
-    if (!outside) continue;
-    inside = false;
-    std::array<std::pair<int, double>, 3> sel;
-    int count = 0;
-    triangle(f[0], f[1], f[2], &sel, &count);
-    const double d2 = point_of(sel, count).squaredNorm();
-    if (d2 < best) {
-      best = d2;
-      best_sel = sel;
-      best_count = count;
-    }
-  }
-  if (inside) return false;
-  if (best_count == 1)
-    keep({best_sel[0]});
-  else if (best_count == 2)
-    keep({best_sel[0], best_sel[1]});
-  else
-    keep({best_sel[0], best_sel[1], best_sel[2]});
+  Keep(sub, s, n, lambda);
   return true;
 }
 
