@@ -111,6 +111,7 @@ Runner SetupBuild(CLI::App& app) {
                "execute every grasp dynamically (Bullet + tactile controller); rows get mode "
                "'dynamic' beside the kinematic ones");
   AddControllerFlag(app, &q.controller);
+  AddStepFlag(app, &q.step);
   return [opt]() {
     experience::BuildRequest request = opt->request;
     experience::CheckBuildRequest(request);  // the flags first, then the manifest

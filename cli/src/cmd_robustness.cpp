@@ -95,6 +95,7 @@ void AddRobustnessFlags(CLI::App& app, RobustnessArgs* a) {
   app.add_flag("--lift", q.lift,
                "with --dynamic: success also needs the object to rise with the lifted hand");
   AddControllerFlag(app, &q.controller);
+  AddStepFlag(app, &q.step);
   app.add_flag("--no-store", a->no_store,
                "do not store each tested grasp's success rate in the database's robustness column");
   app.add_flag("--details", q.details,

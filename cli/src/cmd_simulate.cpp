@@ -70,6 +70,7 @@ Runner SetupSimulate(CLI::App& app) {
   app.add_flag("--lift", q.lift, "with --dynamic: lift test (raise the hand 5 cm)");
   app.add_option("--force", q.force, "with --dynamic: desired grasp force (N), default 5");
   AddControllerFlag(app, &q.controller);
+  AddStepFlag(app, &q.step);
   return [opt]() {
     experience::SimulateRequest request = opt->request;
     request.approach = ParseNumbers("--approach", opt->approach, 3, true);

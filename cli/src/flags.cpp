@@ -50,6 +50,13 @@ void AddControllerFlag(CLI::App& app, std::string* controller) {
                  "documented additions) or seed (the seed's pure P law)");
 }
 
+void AddStepFlag(CLI::App& app, double* step) {
+  app.add_option("--step", *step,
+                 "with --dynamic: simulation and control step (s) in [0.0001, 0.01], default "
+                 "0.001; 0.0025 (GraspIt!'s) runs 2.5x faster, less accurately "
+                 "(docs/dynamics.md)");
+}
+
 void AddContactFlags(CLI::App& app, double* tolerance, int* cone_edges) {
   app.add_option("--tolerance", *tolerance, "contact tolerance (m), default 1e-4");
   app.add_option("--cone-edges", *cone_edges, "friction pyramid edges, default 8");

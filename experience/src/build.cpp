@@ -121,6 +121,7 @@ BuildSummary WriteBuild(const BuildRequest& request, const Reporter& reporter,
 void CheckBuildRequest(const BuildRequest& r) {
   CheckThreads(r.threads);
   CheckController(r.controller, r.dynamic);
+  CheckStep(r.step, r.dynamic);
   if (r.batch < 1 || r.batch > 100000) throw InputError("--batch must be in 1..100000");
   if (!(r.tolerance > 0) || r.tolerance > 0.01) {
     throw InputError("--tolerance must be in (0, 0.01] m");

@@ -32,7 +32,7 @@ json Parameters(const BuildPlan& plan, const Sweep& sweep) {
   if (plan.dynamic) {
     const dynamics::DynamicOptions d;
     parameters["dynamic"] = {{"controller", plan.controller},
-                             {"step", d.step},
+                             {"step", plan.step},
                              {"approach_speed", d.approach_speed},
                              {"close_time", d.close_time},
                              {"settle_time", d.settle_time},

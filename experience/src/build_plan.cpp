@@ -43,6 +43,7 @@ BuildPlan ResolvePlan(const BuildRequest& request, const Reporter& reporter) {
   plan.metrics = request.metrics;
   plan.dynamic = request.dynamic;
   plan.controller = request.controller;
+  plan.step = request.step;
   plan.mode = request.dynamic ? "dynamic" : "kinematic";
   // A manifest names each object once per hand (and each hand once per
   // object): load each once and copy it.
@@ -102,8 +103,8 @@ std::string HandHash(const hands::HandModel& hand) {
 }
 
 std::string PlanFingerprint(const BuildPlan& plan) {
-  std::string bytes = plan.mode + "|" + plan.controller + "|" + plan.metrics + "|" +
-                      std::to_string(plan.cone_edges) + "|" +
+  std::string bytes = plan.mode + "|" + plan.controller + "|" + std::to_string(plan.step) + "|" +
+                      plan.metrics + "|" + std::to_string(plan.cone_edges) + "|" +
                       std::to_string(plan.options.contact_tolerance);
   for (const auto& job : plan.jobs) {
     bytes += "|" + job->object.name() + "/" + job->object.model() + "/" + ObjectHash(job->object) +
@@ -131,6 +132,7 @@ database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& swee
   dynamics::DynamicOptions dopt;
   dopt.cone_edges = plan.cone_edges;
   dopt.controller = dynamics::ParseControlLaw(plan.controller);
+  dopt.step = plan.step;
   const bool precision = sweep.grasp.kind == hands::GraspType::Kind::kPrecision;
   dopt.metrics = precision ? plan.options.precision_metrics : plan.options.power_metrics;
   const dynamics::DynamicOutcome dyn =

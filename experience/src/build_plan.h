@@ -38,7 +38,8 @@ struct BuildPlan {
   int cone_edges = 8;
   std::string metrics;  ///< the request's --metrics
   bool dynamic = false;
-  std::string controller = "graspx";  ///< dynamic control law (ControlLawName)
+  std::string controller = "graspx";     ///< dynamic control law (ControlLawName)
+  double step = dynamics::kDefaultStep;  ///< dynamic simulation and control step (s)
 
   const PlanJob& job(const Sweep& s) const { return *jobs[s.job]; }
 };

@@ -3,6 +3,7 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <sstream>
 #include <thread>
 
 #include "graspx/core/input_error.h"
@@ -28,6 +29,15 @@ dynamics::ControlLaw CheckController(const std::string& controller, bool dynamic
   }
   if (controller != "graspx" && !dynamic) throw core::InputError("--controller needs --dynamic");
   return dynamics::ParseControlLaw(controller);
+}
+
+void CheckStep(double step, bool dynamic) {
+  if (!(step >= 1e-4 && step <= 1e-2)) {
+    std::ostringstream text;
+    text << step;
+    throw core::InputError("--step " + text.str() + ": must be in [0.0001, 0.01] s");
+  }
+  if (step != dynamics::kDefaultStep && !dynamic) throw core::InputError("--step needs --dynamic");
 }
 
 int ResolveThreads(int threads) {

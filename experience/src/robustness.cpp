@@ -18,10 +18,12 @@ namespace {
 planner::GraspExecutor DynamicExecutor(const objects::Object& executed,
                                        const hands::HandModel& hand, const hands::GraspType& grasp,
                                        const std::vector<planner::RobustGrasp>& tested,
-                                       int cone_edges, bool lift, dynamics::ControlLaw controller) {
+                                       int cone_edges, bool lift, dynamics::ControlLaw controller,
+                                       double step) {
   dynamics::DynamicOptions dopt;
   dopt.cone_edges = cone_edges;
   dopt.controller = controller;
+  dopt.step = step;
   dopt.metrics = planner::Metrics::kEpsilon;  // closure only
   dopt.lift_test = lift;
   return
@@ -114,7 +116,7 @@ RobustnessResult RunRobustness(const RobustnessRequest& request, const Reporter&
   const planner::GraspSimulator sim(executed, hand, so);
   const planner::GraspExecutor execute =
       request.dynamic ? DynamicExecutor(executed, hand, grasp, tested, so.cone_edges, request.lift,
-                                        dynamics::ParseControlLaw(request.controller))
+                                        dynamics::ParseControlLaw(request.controller), request.step)
                       : planner::KinematicExecutor(sim, grasp, tested);
   r.report = planner::EvaluateRobustness(tested, execute, SweepOptions(request, r.threads));
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -44,6 +44,7 @@ void CheckRobustnessRequest(const RobustnessRequest& r) {
   using internal::Num;
   CheckErrors(r.errors);
   CheckController(r.controller, r.dynamic);
+  CheckStep(r.step, r.dynamic);
   if (r.trials < 1 || r.trials > 1000000) {
     throw InputError("--trials " + std::to_string(r.trials) + ": must be in 1..1000000");
   }

@@ -19,6 +19,7 @@ void CheckRequest(const SimulateRequest& r) {
   if (!r.log_path.empty() && !r.dynamic) throw InputError("--log needs --dynamic");
   if (r.lift && !r.dynamic) throw InputError("--lift needs --dynamic");
   CheckController(r.controller, r.dynamic);
+  CheckStep(r.step, r.dynamic);
   if (!(r.force > 0) || !(r.force <= 1000)) throw InputError("--force must be in (0, 1000] N");
   if (r.approach.size() != 3 && r.approach.size() != 4) {
     throw InputError("--approach: expected 3 or 4 numbers (theta, phi, psi[, retract])");
@@ -73,6 +74,7 @@ void SimulateDynamic(const SimulateRequest& request, const planner::GraspSimulat
   dopt.lift_test = request.lift;
   dopt.desired_force = request.force;
   dopt.controller = dynamics::ParseControlLaw(request.controller);
+  dopt.step = request.step;
   const Eigen::Isometry3d X_OH_start = StartPose(request, sim, *r);
   dynamics::GraspLog log;
   r->dynamic = dynamics::ExecuteGrasp(r->object, r->hand, r->grasp, X_OH_start, r->approach.retract,

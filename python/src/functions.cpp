@@ -76,6 +76,7 @@ py::object Simulate(const SimulateArgs& a) {
   q.lift = a.lift;
   q.force = a.force;
   q.controller = a.controller;
+  q.step = a.step;
   q.export_path = PathText(a.export_path);
   return RunReleased([&](const Reporter& r) { return ToJson(experience::Simulate(q, r)); });
 }
@@ -124,6 +125,7 @@ py::object Build(const BuildArgs& a) {
   q.metrics = a.metrics;
   q.dynamic = a.dynamic;
   q.controller = a.controller;
+  q.step = a.step;
   return RunReleased([&](const Reporter& r) { return ToJson(experience::RunBuild(q, r)); });
 }
 
@@ -165,6 +167,7 @@ py::object Robustness(const RobustnessArgs& a) {
   q.dynamic = a.dynamic;
   q.lift = a.lift;
   q.controller = a.controller;
+  q.step = a.step;
   q.store = a.store;
   q.details = a.details;
   q.csv = PathText(a.csv);

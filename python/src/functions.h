@@ -14,6 +14,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include "graspx/dynamics/execute.h"
+
 namespace graspx::python {
 
 using OptionalPath = std::optional<std::filesystem::path>;
@@ -35,6 +37,7 @@ struct SimulateArgs {
   std::optional<std::vector<double>> pose_error;
   bool dynamic = false, lift = false;
   std::string controller = "graspx";
+  double step = dynamics::kDefaultStep;  ///< dynamic only: simulation step (s)
   double tolerance = 1e-4, force = 5.0;
   int cone_edges = 8;
   OptionalPath log, export_path;
@@ -57,6 +60,7 @@ struct BuildArgs {
   std::string metrics = "auto";
   bool dynamic = false;
   std::string controller = "graspx";
+  double step = dynamics::kDefaultStep;  ///< dynamic only: simulation step (s)
 };
 pybind11::object Build(const BuildArgs& args);
 
@@ -80,6 +84,7 @@ struct RobustnessArgs {
   int top = 50, trials = 50, threads = 0;
   bool rotations = false, dynamic = false, lift = false, store = true, details = false;
   std::string controller = "graspx";
+  double step = dynamics::kDefaultStep;  ///< dynamic only: simulation step (s)
   double rotation_step = 0, max_rotation = 0;
   long long seed = 1;
   OptionalPath csv, svg;

@@ -41,21 +41,22 @@ void DefineSimulate(py::module_& m) {
          const std::optional<std::vector<double>>& pose, bool dynamic, const std::string& units,
          double tolerance, int cone_edges, bool lift, double force, const OptionalPath& log,
          const OptionalPath& export_path, const std::string& controller,
-         const std::optional<std::vector<double>>& pose_error) {
+         const std::optional<std::vector<double>>& pose_error, double step) {
         return Simulate({object, hand, grasp, approach, model, units, pose, pose_error, dynamic,
-                         lift, controller, tolerance, force, cone_edges, log, export_path});
+                         lift, controller, step, tolerance, force, cone_edges, log, export_path});
       },
       "object"_a, "hand"_a, "grasp"_a, "approach"_a, "model"_a = "full", "pose"_a = py::none(),
       "dynamic"_a = false, "units"_a = "m", "tolerance"_a = 1e-4, "cone_edges"_a = 8,
       "lift"_a = false, "force"_a = 5.0, "log"_a = py::none(), "export"_a = py::none(),
-      "controller"_a = "graspx", "pose_error"_a = py::none(),
+      "controller"_a = "graspx", "pose_error"_a = py::none(), "step"_a = dynamics::kDefaultStep,
       "One grasp, as `graspx simulate --json`. approach = (theta, phi, psi[, retract]) in rad "
       "(and m); pose = (x, y, yaw) of the object on the table (m, rad); pose_error = (dx, dy, "
       "yaw): the object lies displaced by this error from where the grasp was planned (one "
       "robustness trial). Contacts are in the "
       "object frame (normals into the object), hand_pose is the palm frame in the world. "
       "dynamic=True runs the Bullet dynamics with the tactile controller (force in N, log: a "
-      "CSV file of the controller, lift: the lift test).");
+      "CSV file of the controller, lift: the lift test, step: the simulation and control step "
+      "in s, 0.0025 is GraspIt!'s, 2.5x faster and less accurate).");
 }
 
 void DefineQuality(py::module_& m) {
@@ -74,13 +75,14 @@ void DefineBuild(py::module_& m) {
          const std::string& hand, const std::string& grasp, const std::string& model,
          const OptionalText& grid, int threads, const std::string& units, int batch, int chunk,
          double tolerance, int cone_edges, const std::string& metrics, bool dynamic,
-         const std::string& controller) {
+         const std::string& controller, double step) {
         return Build({db, object, hand, grasp, model, units, grid, threads, batch, chunk,
-                      cone_edges, tolerance, metrics, dynamic, controller});
+                      cone_edges, tolerance, metrics, dynamic, controller, step});
       },
       "db"_a, "object"_a, "hand"_a, "grasp"_a, "model"_a = "full", "grid"_a = py::none(),
       "threads"_a = 0, "units"_a = "m", "batch"_a = 512, "chunk"_a = 0, "tolerance"_a = 1e-4,
       "cone_edges"_a = 8, "metrics"_a = "auto", "dynamic"_a = false, "controller"_a = "graspx",
+      "step"_a = dynamics::kDefaultStep,
       "Sweep the approach grid (grid 'AxBxC[xD]', default 9x17x9[x6]) of an object x hand x "
       "grasp type (or 'all') and store every grasp in the database, as `graspx build --json`. "
       "Resumes an interrupted build; threads=0 uses every core.");
@@ -110,18 +112,20 @@ void DefineRobustness(py::module_& m) {
          const OptionalText& execute_model, int top, const std::vector<double>& errors, int trials,
          bool rotations, double rotation_step, double max_rotation, long long seed, int threads,
          bool dynamic, bool lift, bool store, bool details, const std::string& units,
-         const OptionalPath& csv, const OptionalPath& svg, const std::string& controller) {
-        return Robustness(
-            {db,     object,  hand,       grasp,         model,        units,   execute_model,
-             errors, top,     trials,     threads,       rotations,    dynamic, lift,
-             store,  details, controller, rotation_step, max_rotation, seed,    csv,
-             svg});
+         const OptionalPath& csv, const OptionalPath& svg, const std::string& controller,
+         double step) {
+        return Robustness({db,      object,        hand,    grasp,         model,
+                           units,   execute_model, errors,  top,           trials,
+                           threads, rotations,     dynamic, lift,          store,
+                           details, controller,    step,    rotation_step, max_rotation,
+                           seed,    csv,           svg});
       },
       "db"_a, "object"_a, "hand"_a, "grasp"_a, "model"_a = "full", "execute_model"_a = py::none(),
       "top"_a = 50, "errors"_a = std::vector<double>{0, 0.01, 0.02, 0.03, 0.04}, "trials"_a = 50,
       "rotations"_a = false, "rotation_step"_a = kPi / 180, "max_rotation"_a = kPi, "seed"_a = 1,
       "threads"_a = 0, "dynamic"_a = false, "lift"_a = false, "store"_a = true, "details"_a = false,
       "units"_a = "m", "csv"_a = py::none(), "svg"_a = py::none(), "controller"_a = "graspx",
+      "step"_a = dynamics::kDefaultStep,
       "Success rate of the best stored grasps under object pose errors (errors: translation "
       "lengths in m; rotations: each grasp's rotation tolerance in rad), as `graspx robustness "
       "--json`. store=False leaves the database's robustness column alone.");

@@ -49,6 +49,21 @@ def test_simulate_with_a_pose_error_is_the_cli_document(cli):
     assert planned["hand_pose"] != doc["hand_pose"]
 
 
+def test_simulate_dynamic_step_is_the_cli_document(cli):
+    # GraspIt!'s 2.5 ms step: the same execution as the command's, another
+    # than the default 1 ms step's.
+    a = (1.5707963, 3.69599135716446, 0.0)
+    doc = graspx.simulate("rice_box", "barrett", "wrap", a, dynamic=True, step=0.0025)
+    ref = cli.json("simulate", "--object", "rice_box", "--hand", "barrett", "--grasp", "wrap",
+                   "--approach", approach_flag(a), "--dynamic", "--step", "0.0025")
+    assert without(doc, "wall_time") == without(ref, "wall_time")
+    default = graspx.simulate("rice_box", "barrett", "wrap", a, dynamic=True)
+    assert without(default, "wall_time") != without(doc, "wall_time")
+    with pytest.raises(ValueError) as e:
+        graspx.simulate("rice_box", "barrett", "wrap", a, dynamic=True, step=0.5)
+    assert "--step 0.5: must be in [0.0001, 0.01] s" in str(e.value)
+
+
 def contact_grasp():
     """A force-closure grasp of the bottle."""
     doc = graspx.simulate("bottle", "barrett", "wrap", (1.2, 0.0, 0.0))

@@ -1,4 +1,5 @@
 // CLI tests of `simulate --dynamic [--log]` and `build --dynamic`.
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../test_util.h"
+#include "sql_reader.h"
 
 namespace graspx::test {
 namespace {
@@ -103,6 +105,59 @@ TEST(DynamicsCli, ControllerSeedIsThePurePLaw) {
       "--controller seed");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--controller needs --dynamic"), std::string::npos);
+}
+
+// Data rows of a controller log (after its header).
+int LogRows(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  int rows = -1;
+  while (std::getline(f, line)) ++rows;
+  return rows;
+}
+
+TEST(DynamicsCli, StepIsTheSimulationAndControlPeriod) {
+  ScratchDir dir;
+  const std::string log = (dir / "log.csv").string();
+  // GraspIt!'s 2.5 ms step: one log row (one control step) per 2.5 ms.
+  const RunResult r = RunGraspx(std::string(kWrap) + " --step 0.0025 --json --log " + log);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["status"], "force_closure");
+  EXPECT_NEAR(LogRows(log), doc["sim_time"].get<double>() / 0.0025, 2);
+  // A step out of range, or without --dynamic, in each command that takes it.
+  RunResult bad = RunGraspx(std::string(kWrap) + " --step 0");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("graspx: error: --step 0: must be in [0.0001, 0.01] s"), std::string::npos)
+      << bad.err;
+  bad = RunGraspx(
+      "simulate --object rice_box --hand barrett --grasp wrap --approach 1.57,0,0 --step 0.0025");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--step needs --dynamic"), std::string::npos) << bad.err;
+  bad = RunGraspx("build --db " + (dir / "x.db").string() +
+                  " --object rice_box --hand barrett --grasp wrap --dynamic --step 0.5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--step 0.5: must be"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.db"));
+  bad = RunGraspx("robustness --db " + (dir / "x.db").string() +
+                  " --object rice_box --hand barrett --grasp wrap --step 0.0025");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--step needs --dynamic"), std::string::npos) << bad.err;
+}
+
+TEST(DynamicsCli, BuildDynamicRecordsItsStep) {
+  ScratchDir dir;
+  const std::string db = (dir / "x.db").string();
+  const RunResult r = RunGraspx("build --db " + db +
+                                " --object rice_box --hand barrett --grasp wrap --grid 1x2x1 "
+                                "--dynamic --step 0.0025 --quiet --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["evaluated"], 2);
+  const std::string text = SqlText(db, "SELECT parameters FROM builds");
+  ASSERT_FALSE(text.empty());
+  const json parameters = json::parse(text.substr(0, text.find('|')));
+  EXPECT_EQ(parameters["dynamic"]["step"].get<double>(), 0.0025);
+  EXPECT_EQ(parameters["dynamic"]["controller"], "graspx");
 }
 
 TEST(DynamicsCli, BuildDynamicStoresDynamicRowsBesideKinematicOnes) {

@@ -1,6 +1,8 @@
 // The shared inputs: units, thread counts, loading objects.
 #include "graspx/experience/inputs.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "../test_util.h"
@@ -18,6 +20,36 @@ TEST(Inputs, UnitsAndThreads) {
   EXPECT_NO_THROW(CheckThreads(1024));
   EXPECT_INPUT_ERROR(CheckThreads(-1), "--threads -1: must be in 0..1024");
   EXPECT_INPUT_ERROR(CheckThreads(1025), "--threads 1025");
+}
+
+TEST(Inputs, DynamicStep) {
+  struct Case {
+    double step;
+    bool dynamic;
+    const char* error;  // nullptr: accepted
+  };
+  const Case cases[] = {
+      {dynamics::kDefaultStep, false, nullptr},  // the default needs no --dynamic
+      {dynamics::kDefaultStep, true, nullptr},
+      {0.0025, true, nullptr},
+      {1e-4, true, nullptr},
+      {1e-2, true, nullptr},
+      {0.0025, false, "--step needs --dynamic"},
+      {0.0, true, "--step 0: must be in [0.0001, 0.01] s"},
+      {-0.001, true, "--step -0.001: must be"},
+      {5e-5, true, "--step 5e-05: must be"},
+      {0.011, true, "--step 0.011: must be"},
+      {NAN, true, "--step nan: must be"},
+      {INFINITY, false, "--step inf: must be"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.step);
+    if (c.error == nullptr) {
+      EXPECT_NO_THROW(CheckStep(c.step, c.dynamic));
+    } else {
+      EXPECT_INPUT_ERROR(CheckStep(c.step, c.dynamic), c.error);
+    }
+  }
 }
 
 TEST(Inputs, ObjectsByNameModelAndUnits) {

@@ -134,6 +134,12 @@ TEST(Simulate, BadRequestsNameTheFlag) {
       {[](SimulateRequest* r) { r->grasp = "nope"; }, "nope"},
       {[](SimulateRequest* r) { r->log_path = "x.csv"; }, "--log needs --dynamic"},
       {[](SimulateRequest* r) { r->lift = true; }, "--lift needs --dynamic"},
+      {[](SimulateRequest* r) { r->step = 0.0025; }, "--step needs --dynamic"},
+      {[](SimulateRequest* r) {
+         r->dynamic = true;
+         r->step = 0.02;
+       },
+       "--step 0.02: must be in [0.0001, 0.01] s"},
       {[](SimulateRequest* r) { r->force = 0; }, "--force"},
       {[](SimulateRequest* r) { r->tolerance = 1; }, "--tolerance"},
       {[](SimulateRequest* r) { r->cone_edges = 100; }, "--cone-edges"},

@@ -30,6 +30,9 @@ void AddJsonFlag(CLI::App& app, bool* json, const std::string& help = "print JSO
 void AddThreadsFlag(CLI::App& app, int* threads);
 /// --controller (with --dynamic: graspx or seed).
 void AddControllerFlag(CLI::App& app, std::string* controller);
+
+/// --step SECONDS (with --dynamic: the simulation and control step).
+void AddStepFlag(CLI::App& app, double* step);
 /// --tolerance (contact tolerance, m) and --cone-edges.
 void AddContactFlags(CLI::App& app, double* tolerance, int* cone_edges);
 

@@ -49,9 +49,14 @@ enum class HandDynamics {
   kMultiBody,
 };
 
+/// The default simulation and control step (s): 1 kHz. GraspIt!'s own
+/// default is 2.5 ms, which halves the cost but holds penetrations and joint
+/// drift several times larger (docs/dynamics.md, "Solver settings").
+inline constexpr double kDefaultStep = 1e-3;
+
 /// Options of a dynamic grasp execution.
 struct DynamicOptions {
-  double step = 1e-3;           ///< fixed simulation and control step (s), in (0, 0.01]
+  double step = kDefaultStep;   ///< fixed simulation and control step (s), in (0, 0.01]
   double approach_speed = 0.1;  ///< wrist speed along +z_P until contact (m/s), > 0
   double close_time = 2.5;      ///< closing under the controller (s, from the start of closing)
   double settle_time = 0.5;     ///< hold before the grasp is judged (s)

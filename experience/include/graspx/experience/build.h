@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspx/dynamics/execute.h"
 #include "graspx/experience/manifest.h"
 #include "graspx/experience/reporter.h"
 
@@ -37,6 +38,10 @@ struct BuildRequest {
   std::string metrics = "auto";
   bool dynamic = false;               ///< execute every grasp dynamically (rows of mode "dynamic")
   std::string controller = "graspx";  ///< dynamic only: control law, "graspx" or "seed"
+  /// dynamic only: simulation and control step (s), [1e-4, 1e-2]
+  /// (docs/dynamics.md, "Solver settings": 2.5 ms, GraspIt!'s, is 2.5x faster
+  /// but less accurate)
+  double step = dynamics::kDefaultStep;
   /// Grid points per work chunk; 0 chooses from the sweep size and the
   /// number of workers.
   int chunk = 0;

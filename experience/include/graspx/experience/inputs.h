@@ -4,6 +4,7 @@
 /// description, with its model and units) and thread counts.
 #include <string>
 
+#include "graspx/dynamics/execute.h"
 #include "graspx/dynamics/grasp_controller.h"
 #include "graspx/experience/reporter.h"
 #include "graspx/objects/object.h"
@@ -30,6 +31,13 @@ objects::Object LoadObject(const ObjectArg& arg, const Reporter& reporter);
 /// @throws core::InputError "--controller '<x>': must be seed or graspx" or
 ///   "--controller needs --dynamic".
 dynamics::ControlLaw CheckController(const std::string& controller, bool dynamic);
+
+/// Checks a dynamic simulation and control step (s): in [1e-4, 1e-2] (10 kHz
+/// to 100 Hz; a finer step costs in proportion), and another than
+/// dynamics::kDefaultStep needs `dynamic`.
+/// @throws core::InputError "--step <x>: must be in [0.0001, 0.01] s" or
+///   "--step needs --dynamic".
+void CheckStep(double step, bool dynamic);
 
 /// Worker threads for a requested count: `threads` itself when > 0, else the
 /// number of cores this process may run on (its CPU affinity, which mpirun

@@ -34,10 +34,14 @@ struct RobustnessRequest {
   bool dynamic = false;  ///< execute with the Bullet dynamics and the tactile controller
   bool lift = false;     ///< dynamic only: success also needs the object lifted
   std::string controller = "graspx";  ///< dynamic only: control law, "graspx" or "seed"
-  bool store = true;                  ///< store each grasp's success rate (robustness column)
-  bool details = false;               ///< JSON: every trial too
-  std::string csv;                    ///< write levels and per-grasp results as CSV (atomic)
-  std::string svg;                    ///< write a success-rate chart as SVG (atomic)
+  /// dynamic only: simulation and control step (s), [1e-4, 1e-2]
+  /// (docs/dynamics.md, "Solver settings": 2.5 ms, GraspIt!'s, is 2.5x faster
+  /// but less accurate)
+  double step = dynamics::kDefaultStep;
+  bool store = true;     ///< store each grasp's success rate (robustness column)
+  bool details = false;  ///< JSON: every trial too
+  std::string csv;       ///< write levels and per-grasp results as CSV (atomic)
+  std::string svg;       ///< write a success-rate chart as SVG (atomic)
 };
 
 struct RobustnessResult {

@@ -41,8 +41,12 @@ struct SimulateRequest {
   std::string log_path;               ///< dynamic only: controller log CSV (atomic)
   bool lift = false;                  ///< dynamic only: lift test
   std::string controller = "graspx";  ///< dynamic only: control law, "graspx" or "seed"
-  double force = 5.0;                 ///< dynamic only: desired grasp force (N), (0, 1000]
-  std::string export_path;            ///< hand, object and table at the final grasp as a mesh
+  /// dynamic only: simulation and control step (s), [1e-4, 1e-2]
+  /// (docs/dynamics.md, "Solver settings": 2.5 ms, GraspIt!'s, is 2.5x faster
+  /// but less accurate)
+  double step = dynamics::kDefaultStep;
+  double force = 5.0;       ///< dynamic only: desired grasp force (N), (0, 1000]
+  std::string export_path;  ///< hand, object and table at the final grasp as a mesh
 };
 
 struct SimulateResult {
