@@ -84,7 +84,11 @@ json ToJson(const RobustnessResult& r) {
   doc["grasp"] = r.grasp;
   doc["kind"] = r.kind;
   doc["mode"] = q.dynamic ? "dynamic" : "kinematic";
-  if (q.dynamic) doc["lift_test"] = q.lift;
+  if (q.dynamic) {
+    doc["lift_test"] = q.lift;
+    doc["controller"] = q.controller;
+    doc["step"] = q.step;
+  }
   doc["seed"] = q.seed;
   doc["trials"] = q.trials;
   doc["errors"] = q.errors;

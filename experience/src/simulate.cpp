@@ -109,6 +109,8 @@ SimulateResult Simulate(const SimulateRequest& request, const Reporter& reporter
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.lift = request.lift;
   r.log_path = request.log_path;
+  r.controller = request.controller;
+  r.step = request.step;
   const auto& [x, y, yaw] = request.pose;
   r.X_WO = planner::PlanarObjectPose(x, y, yaw, 0.0);
   if (!request.export_path.empty()) {
@@ -135,6 +137,8 @@ nlohmann::json ToJson(const SimulateResult& r) {
   doc["mode"] = r.dynamic ? "dynamic" : "kinematic";
   doc["wall_time"] = r.wall_time;
   if (r.dynamic) {
+    doc["controller"] = r.controller;
+    doc["step"] = r.step;
     doc["sim_time"] = r.dynamic->sim_time;
     doc["final_grasp_force"] = r.dynamic->final_grasp_force;
     doc["object_displacement"] = r.dynamic->object_displacement;

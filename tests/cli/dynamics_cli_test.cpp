@@ -124,6 +124,8 @@ TEST(DynamicsCli, StepIsTheSimulationAndControlPeriod) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
   EXPECT_EQ(doc["status"], "force_closure");
+  EXPECT_EQ(doc["step"].get<double>(), 0.0025);
+  EXPECT_EQ(doc["controller"], "graspx");
   EXPECT_NEAR(LogRows(log), doc["sim_time"].get<double>() / 0.0025, 2);
   // A step out of range, or without --dynamic, in each command that takes it.
   RunResult bad = RunGraspx(std::string(kWrap) + " --step 0");

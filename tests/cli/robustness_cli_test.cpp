@@ -264,6 +264,16 @@ TEST_F(RobustnessCli, DynamicExecution) {
   EXPECT_EQ(doc["levels"][0]["trials"], 2);
   // 20 cm off the box the hand closes on nothing.
   EXPECT_EQ(doc["levels"][1]["successes"], 0);
+  EXPECT_EQ(doc["controller"], "graspx");
+  EXPECT_EQ(doc["step"].get<double>(), 0.001);
+  // GraspIt!'s step: the same trials, echoed.
+  const json fast = RunJson(
+      "--object rice_box --model primitive --hand barrett --grasp wrap --top 2 --errors 0,0.2 "
+      "--trials 2 --dynamic --step 0.0025 --no-store");
+  ASSERT_TRUE(fast.is_object());
+  EXPECT_EQ(fast["step"].get<double>(), 0.0025);
+  EXPECT_EQ(fast["levels"][0]["trials"], 2);
+  EXPECT_EQ(fast["levels"][1]["successes"], 0);
 }
 
 TEST_F(RobustnessCli, BadInputExitsTwoNamingTheValue) {

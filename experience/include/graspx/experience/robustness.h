@@ -68,8 +68,9 @@ void CheckRobustnessRequest(const RobustnessRequest& request);
 RobustnessResult RunRobustness(const RobustnessRequest& request, const Reporter& reporter = {});
 
 /// The --json document: object, model, execute_model, hand, grasp, kind,
-/// mode, lift_test (dynamic), seed, trials, errors, tested_grasps, metric,
-/// levels [{error, trials, successes, success_rate, statuses}],
+/// mode, lift_test, controller and step (s) (dynamic), seed, trials, errors,
+/// tested_grasps, metric, levels [{error, trials, successes, success_rate,
+/// statuses}],
 /// trial_details (details), grasps [...], rotation_tolerance... (rotations),
 /// stored, threads, seconds.
 nlohmann::json ToJson(const RobustnessResult& result);

@@ -61,6 +61,8 @@ struct SimulateResult {
   std::optional<dynamics::DynamicOutcome> dynamic;  ///< set with request.dynamic
   bool lift = false;
   std::string log_path;
+  std::string controller;                ///< dynamic only: the control law, as requested
+  double step = dynamics::kDefaultStep;  ///< dynamic only: the simulation and control step (s)
   std::array<double, 3> pose_error = {0.0, 0.0, 0.0};  ///< dx, dy (m), yaw (rad): as requested
   double wall_time = 0.0;                              ///< seconds the simulation took
 };
@@ -71,8 +73,9 @@ struct SimulateResult {
 SimulateResult Simulate(const SimulateRequest& request, const Reporter& reporter = {});
 
 /// The --json document: OutcomeJson + object, model, hand, grasp, kind,
-/// approach, pose_error {dx, dy, yaw}, mode, wall_time, and with dynamic sim_time,
-/// final_grasp_force, object_displacement, max_penetration, lifted (lift test), log.
+/// approach, pose_error {dx, dy, yaw}, mode, wall_time, and with dynamic controller,
+/// step (s), sim_time, final_grasp_force, object_displacement, max_penetration,
+/// lifted (lift test), log.
 nlohmann::json ToJson(const SimulateResult& result);
 
 }  // namespace graspx::experience
