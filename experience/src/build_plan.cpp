@@ -129,10 +129,7 @@ database::GraspRecord EvaluateGridPoint(const BuildPlan& plan, const Sweep& swee
   }
   // Executed dynamically from the approach's pre-grasp pose.
   const Eigen::Isometry3d X_OH_start = job.simulator->PregraspPose(sweep.grasp, approach);
-  dynamics::DynamicOptions dopt;
-  dopt.cone_edges = plan.cone_edges;
-  dopt.controller = dynamics::ParseControlLaw(plan.controller);
-  dopt.step = plan.step;
+  dynamics::DynamicOptions dopt = UserDynamicOptions(plan.controller, plan.step, plan.cone_edges);
   const bool precision = sweep.grasp.kind == hands::GraspType::Kind::kPrecision;
   dopt.metrics = precision ? plan.options.precision_metrics : plan.options.power_metrics;
   const dynamics::DynamicOutcome dyn =

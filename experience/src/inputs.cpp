@@ -40,6 +40,15 @@ void CheckStep(double step, bool dynamic) {
   if (step != dynamics::kDefaultStep && !dynamic) throw core::InputError("--step needs --dynamic");
 }
 
+dynamics::DynamicOptions UserDynamicOptions(const std::string& controller, double step,
+                                            int cone_edges) {
+  dynamics::DynamicOptions dopt;
+  dopt.controller = dynamics::ParseControlLaw(controller);
+  dopt.step = step;
+  dopt.cone_edges = cone_edges;
+  return dopt;
+}
+
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;
   // The CPUs this process may run on: under mpirun or srun a rank is often

@@ -14,16 +14,12 @@ namespace graspx::experience {
 namespace {
 
 /// Executes the tested grasps with the Bullet dynamics and the tactile
-/// controller; success is force closure (and, with `lift`, a lifted object).
+/// controller (`dopt`: the user's options); success is force closure (and,
+/// with `lift`, a lifted object).
 planner::GraspExecutor DynamicExecutor(const objects::Object& executed,
                                        const hands::HandModel& hand, const hands::GraspType& grasp,
                                        const std::vector<planner::RobustGrasp>& tested,
-                                       int cone_edges, bool lift, dynamics::ControlLaw controller,
-                                       double step) {
-  dynamics::DynamicOptions dopt;
-  dopt.cone_edges = cone_edges;
-  dopt.controller = controller;
-  dopt.step = step;
+                                       dynamics::DynamicOptions dopt, bool lift) {
   dopt.metrics = planner::Metrics::kEpsilon;  // closure only
   dopt.lift_test = lift;
   return
@@ -115,9 +111,11 @@ RobustnessResult RunRobustness(const RobustnessRequest& request, const Reporter&
   const auto t0 = std::chrono::steady_clock::now();
   const planner::GraspSimulator sim(executed, hand, so);
   const planner::GraspExecutor execute =
-      request.dynamic ? DynamicExecutor(executed, hand, grasp, tested, so.cone_edges, request.lift,
-                                        dynamics::ParseControlLaw(request.controller), request.step)
-                      : planner::KinematicExecutor(sim, grasp, tested);
+      request.dynamic
+          ? DynamicExecutor(executed, hand, grasp, tested,
+                            UserDynamicOptions(request.controller, request.step, so.cone_edges),
+                            request.lift)
+          : planner::KinematicExecutor(sim, grasp, tested);
   r.report = planner::EvaluateRobustness(tested, execute, SweepOptions(request, r.threads));
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (r.stored_robustness) r.stored = StoreRobustness(db, r);

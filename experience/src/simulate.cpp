@@ -69,12 +69,10 @@ Eigen::Isometry3d StartPose(const SimulateRequest& request, const planner::Grasp
 /// Runs the dynamic execution from the start pose.
 void SimulateDynamic(const SimulateRequest& request, const planner::GraspSimulator& sim,
                      SimulateResult* r) {
-  dynamics::DynamicOptions dopt;
-  dopt.cone_edges = request.cone_edges;
+  dynamics::DynamicOptions dopt =
+      UserDynamicOptions(request.controller, request.step, request.cone_edges);
   dopt.lift_test = request.lift;
   dopt.desired_force = request.force;
-  dopt.controller = dynamics::ParseControlLaw(request.controller);
-  dopt.step = request.step;
   const Eigen::Isometry3d X_OH_start = StartPose(request, sim, *r);
   dynamics::GraspLog log;
   r->dynamic = dynamics::ExecuteGrasp(r->object, r->hand, r->grasp, X_OH_start, r->approach.retract,

@@ -52,6 +52,18 @@ TEST(Inputs, DynamicStep) {
   }
 }
 
+TEST(Inputs, UserDynamicOptionsAreTheDefaultsWithTheUsersChoices) {
+  const dynamics::DynamicOptions d;
+  const dynamics::DynamicOptions u = UserDynamicOptions("seed", 0.0025, 6);
+  EXPECT_EQ(u.controller, dynamics::ControlLaw::kSeed);
+  EXPECT_EQ(u.step, 0.0025);
+  EXPECT_EQ(u.cone_edges, 6);
+  EXPECT_EQ(u.desired_force, d.desired_force);
+  EXPECT_EQ(u.close_time, d.close_time);
+  EXPECT_EQ(u.solver_iterations, d.solver_iterations);
+  EXPECT_EQ(UserDynamicOptions("graspx", d.step, 8).controller, d.controller);
+}
+
 TEST(Inputs, ObjectsByNameModelAndUnits) {
   const objects::Object full = LoadObject({"mug", "full", "m"}, {});
   const objects::Object prim = LoadObject({"mug", "primitive", "m"}, {});

@@ -39,6 +39,13 @@ dynamics::ControlLaw CheckController(const std::string& controller, bool dynamic
 ///   "--step needs --dynamic".
 void CheckStep(double step, bool dynamic);
 
+/// The dynamic execution options every use case starts from: the user's
+/// control law (`controller`, "graspx" or "seed", checked by CheckController),
+/// step (s, checked by CheckStep) and friction-pyramid edges; the defaults of
+/// dynamics::DynamicOptions for the rest.
+dynamics::DynamicOptions UserDynamicOptions(const std::string& controller, double step,
+                                            int cone_edges);
+
 /// Worker threads for a requested count: `threads` itself when > 0, else the
 /// number of cores this process may run on (its CPU affinity, which mpirun
 /// and srun may narrow to some cores of the node; at least 1).
